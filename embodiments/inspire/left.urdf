@@ -1,0 +1,458 @@
+<?xml version="1.0"?>
+<!-- maniptrans inspire left hand: kinematics from Unitree avp_teleoperate inspire_hand URDF (Apache-2.0), commit 728ffa0f; primitive geometry, masses and inertias by maniptrans tools/build_hand_models.py -->
+<robot name="inspire_hand_left">
+  <mujoco>
+    <compiler fusestatic="false" discardvisual="false" />
+  </mujoco>
+  <link name="L_hand_base_link">
+    <inertial>
+      <origin xyz="0.00034267678 -0.0707093878 -0.00237241918" rpy="0 0 0" />
+      <mass value="0.14143" />
+      <inertia ixx="0.000214652721" ixy="8.25769174e-07" ixz="-5.83927433e-09" iyy="7.87214645e-05" iyz="9.61248269e-07" izz="0.00021465094" />
+    </inertial>
+    <visual>
+      <origin xyz="0.00034267678 -0.0707093878 -0.00237241918" rpy="2.68860467 1.56293209 -2.01772188" />
+      <geometry>
+        <capsule radius="0.0347461" length="0.0723736" />
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0.00034267678 -0.0707093878 -0.00237241918" rpy="2.68860467 1.56293209 -2.01772188" />
+      <geometry>
+        <capsule radius="0.0347461" length="0.0723736" />
+      </geometry>
+    </collision>
+  </link>
+  <link name="L_thumb_proximal_base">
+    <inertial>
+      <origin xyz="0.00382599285 -0.000867412137 -0.00548026606" rpy="0 0 0" />
+      <mass value="0.0018869" />
+      <inertia ixx="7.0477399e-08" ixy="-7.71624928e-09" ixz="0" iyy="1.14273376e-07" iyz="0" izz="9.55734538e-08" />
+    </inertial>
+    <visual>
+      <origin xyz="0.00382599285 -0.000867412137 -0.00548026606" rpy="1.57079633 -2.22044605e-16 1.74018975" />
+      <geometry>
+        <box size="0.0124999997 0.0168394691 0.0212500006" />
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0.00382599285 -0.000867412137 -0.00548026606" rpy="1.57079633 -2.22044605e-16 1.74018975" />
+      <geometry>
+        <box size="0.0124999997 0.0168394691 0.0212500006" />
+      </geometry>
+    </collision>
+  </link>
+  <link name="L_thumb_proximal">
+    <inertial>
+      <origin xyz="0.0255606156 -0.0156028906 -0.00770294911" rpy="0 0 0" />
+      <mass value="0.0066101" />
+      <inertia ixx="1.0788612e-06" ixy="6.6451739e-07" ixz="1.44678019e-08" iyy="1.9420592e-06" iyz="-7.85481672e-09" izz="2.30266603e-06" />
+    </inertial>
+    <visual>
+      <origin xyz="0.0255606156 -0.0156028906 -0.00770294911" rpy="-1.56040416 -0.0293043491 1.07310282" />
+      <geometry>
+        <capsule radius="0.015284" length="0.0377319" />
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0.0255606156 -0.0156028906 -0.00770294911" rpy="-1.56040416 -0.0293043491 1.07310282" />
+      <geometry>
+        <capsule radius="0.015284" length="0.0377319" />
+      </geometry>
+    </collision>
+  </link>
+  <link name="L_thumb_intermediate">
+    <inertial>
+      <origin xyz="0.00753429525 0.0014201983 -0.0071600305" rpy="0 0 0" />
+      <mass value="0.0037844" />
+      <inertia ixx="3.62905109e-07" ixy="1.44315001e-07" ixz="8.44835118e-10" iyy="3.59562791e-07" iyz="-8.54674898e-10" izz="5.05553623e-07" />
+    </inertial>
+    <visual>
+      <origin xyz="0.00753429525 0.0014201983 -0.0071600305" rpy="1.56663136 0.0279058109 -2.36210041" />
+      <geometry>
+        <capsule radius="0.0112055" length="0.0193801" />
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0.00753429525 0.0014201983 -0.0071600305" rpy="1.56663136 0.0279058109 -2.36210041" />
+      <geometry>
+        <capsule radius="0.0112055" length="0.0193801" />
+      </geometry>
+    </collision>
+  </link>
+  <link name="L_thumb_distal">
+    <inertial>
+      <origin xyz="0.00855160924 -0.00444264403 -0.00626388388" rpy="0 0 0" />
+      <mass value="0.003344" />
+      <inertia ixx="1.54990441e-07" ixy="6.87304342e-08" ixz="-8.93055787e-10" iyy="1.72756175e-07" iyz="7.85063066e-10" izz="2.33165185e-07" />
+    </inertial>
+    <visual>
+      <origin xyz="0.00855160924 -0.00444264403 -0.00626388388" rpy="-1.57975401 0.291947036 0.847084745" />
+      <geometry>
+        <capsule radius="0.00785614" length="0.0145669" />
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0.00855160924 -0.00444264403 -0.00626388388" rpy="-1.57975401 0.291947036 0.847084745" />
+      <geometry>
+        <capsule radius="0.00785614" length="0.0145669" />
+      </geometry>
+    </collision>
+  </link>
+  <link name="L_index_proximal">
+    <inertial>
+      <origin xyz="0.000231680347 -0.0130480519 -0.00600506612" rpy="0 0 0" />
+      <mass value="0.0042405" />
+      <inertia ixx="6.47702116e-07" ixy="-1.40293224e-08" ixz="1.42265288e-11" iyy="1.8972716e-07" iyz="4.64847987e-10" izz="6.48131008e-07" />
+    </inertial>
+    <visual>
+      <origin xyz="0.000231680347 -0.0130480519 -0.00600506612" rpy="1.57180991 -0.000547955746 3.11099696" />
+      <geometry>
+        <capsule radius="0.00978368" length="0.0257352" />
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0.000231680347 -0.0130480519 -0.00600506612" rpy="1.57180991 -0.000547955746 3.11099696" />
+      <geometry>
+        <capsule radius="0.00978368" length="0.0257352" />
+      </geometry>
+    </collision>
+  </link>
+  <link name="L_thumb_tip">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0" />
+      <mass value="0.000989338941" />
+      <inertia ixx="1.63730432e-08" ixy="-6.41817484e-14" ixz="-3.0864571e-12" iyy="1.6372358e-08" iyz="1.27463101e-12" izz="1.63693418e-08" />
+    </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
+      <geometry>
+        <box size="0.00996226688 0.00996383587 0.00996690609" />
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
+      <geometry>
+        <box size="0.00996226688 0.00996383587 0.00996690609" />
+      </geometry>
+    </collision>
+  </link>
+  <link name="L_index_intermediate">
+    <inertial>
+      <origin xyz="0.00201298929 -0.0186717617 -0.00500919815" rpy="0 0 0" />
+      <mass value="0.0045682" />
+      <inertia ixx="9.62851491e-07" ixy="-8.26483386e-08" ixz="-5.18599366e-11" iyy="1.20190721e-07" iyz="-5.33788726e-10" izz="9.70880808e-07" />
+    </inertial>
+    <visual>
+      <origin xyz="0.00201298929 -0.0186717617 -0.00500919815" rpy="1.57142087 0.00295355601 -0.0968486201" />
+      <geometry>
+        <capsule radius="0.00714888" length="0.0391449" />
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0.00201298929 -0.0186717617 -0.00500919815" rpy="1.57142087 0.00295355601 -0.0968486201" />
+      <geometry>
+        <capsule radius="0.00714888" length="0.0391449" />
+      </geometry>
+    </collision>
+  </link>
+  <link name="L_index_tip">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0" />
+      <mass value="0.000989338941" />
+      <inertia ixx="1.63730432e-08" ixy="-6.41817484e-14" ixz="-3.0864571e-12" iyy="1.6372358e-08" iyz="1.27463101e-12" izz="1.63693418e-08" />
+    </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
+      <geometry>
+        <box size="0.00996226688 0.00996383587 0.00996690609" />
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
+      <geometry>
+        <box size="0.00996226688 0.00996383587 0.00996690609" />
+      </geometry>
+    </collision>
+  </link>
+  <link name="L_middle_proximal">
+    <inertial>
+      <origin xyz="0.000231680336 -0.0130480519 -0.00600506612" rpy="0 0 0" />
+      <mass value="0.0042405" />
+      <inertia ixx="6.47702116e-07" ixy="-1.40293228e-08" ixz="1.42265296e-11" iyy="1.8972716e-07" iyz="4.64847997e-10" izz="6.48131008e-07" />
+    </inertial>
+    <visual>
+      <origin xyz="0.000231680336 -0.0130480519 -0.00600506612" rpy="1.57180991 -0.000547955935 3.11099696" />
+      <geometry>
+        <capsule radius="0.00978368" length="0.0257352" />
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0.000231680336 -0.0130480519 -0.00600506612" rpy="1.57180991 -0.000547955935 3.11099696" />
+      <geometry>
+        <capsule radius="0.00978368" length="0.0257352" />
+      </geometry>
+    </collision>
+  </link>
+  <link name="L_middle_intermediate">
+    <inertial>
+      <origin xyz="0.00178215194 -0.0204272128 -0.00501109218" rpy="0 0 0" />
+      <mass value="0.0050397" />
+      <inertia ixx="1.20421729e-06" ixy="-1.02170475e-07" ixz="2.81875874e-10" iyy="1.31467761e-07" iyz="2.98619219e-09" izz="1.21385324e-06" />
+    </inertial>
+    <visual>
+      <origin xyz="0.00178215194 -0.0204272128 -0.00501109218" rpy="1.56803833 -0.0906937223 -0.0938644279" />
+      <geometry>
+        <capsule radius="0.00708247" length="0.042636" />
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0.00178215194 -0.0204272128 -0.00501109218" rpy="1.56803833 -0.0906937223 -0.0938644279" />
+      <geometry>
+        <capsule radius="0.00708247" length="0.042636" />
+      </geometry>
+    </collision>
+  </link>
+  <link name="L_middle_tip">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0" />
+      <mass value="0.000989338941" />
+      <inertia ixx="1.63730432e-08" ixy="-6.41817484e-14" ixz="-3.0864571e-12" iyy="1.6372358e-08" iyz="1.27463101e-12" izz="1.63693418e-08" />
+    </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
+      <geometry>
+        <box size="0.00996226688 0.00996383587 0.00996690609" />
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
+      <geometry>
+        <box size="0.00996226688 0.00996383587 0.00996690609" />
+      </geometry>
+    </collision>
+  </link>
+  <link name="L_ring_proximal">
+    <inertial>
+      <origin xyz="0.000231680336 -0.0130480519 -0.00600506612" rpy="0 0 0" />
+      <mass value="0.0042405" />
+      <inertia ixx="6.47702116e-07" ixy="-1.40293228e-08" ixz="1.42265296e-11" iyy="1.8972716e-07" iyz="4.64847997e-10" izz="6.48131008e-07" />
+    </inertial>
+    <visual>
+      <origin xyz="0.000231680336 -0.0130480519 -0.00600506612" rpy="1.57180991 -0.000547955889 3.11099696" />
+      <geometry>
+        <capsule radius="0.00978368" length="0.0257352" />
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0.000231680336 -0.0130480519 -0.00600506612" rpy="1.57180991 -0.000547955889 3.11099696" />
+      <geometry>
+        <capsule radius="0.00978368" length="0.0257352" />
+      </geometry>
+    </collision>
+  </link>
+  <link name="L_ring_intermediate">
+    <inertial>
+      <origin xyz="0.00200423777 -0.0186711187 -0.0050062872" rpy="0 0 0" />
+      <mass value="0.0045682" />
+      <inertia ixx="9.62639298e-07" ixy="-8.30295307e-08" ixz="-4.3271036e-11" iyy="1.20963177e-07" iyz="-4.42869343e-10" izz="9.70751558e-07" />
+    </inertial>
+    <visual>
+      <origin xyz="0.00200423777 -0.0186711187 -0.0050062872" rpy="1.57131502 0.00485941441 -0.0973944313" />
+      <geometry>
+        <capsule radius="0.00717133" length="0.0391" />
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0.00200423777 -0.0186711187 -0.0050062872" rpy="1.57131502 0.00485941441 -0.0973944313" />
+      <geometry>
+        <capsule radius="0.00717133" length="0.0391" />
+      </geometry>
+    </collision>
+  </link>
+  <link name="L_ring_tip">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0" />
+      <mass value="0.000989338941" />
+      <inertia ixx="1.63730432e-08" ixy="-6.41817484e-14" ixz="-3.0864571e-12" iyy="1.6372358e-08" iyz="1.27463101e-12" izz="1.63693418e-08" />
+    </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
+      <geometry>
+        <box size="0.00996226688 0.00996383587 0.00996690609" />
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
+      <geometry>
+        <box size="0.00996226688 0.00996383587 0.00996690609" />
+      </geometry>
+    </collision>
+  </link>
+  <link name="L_pinky_proximal">
+    <inertial>
+      <origin xyz="0.000231680338 -0.0130480519 -0.00600506612" rpy="0 0 0" />
+      <mass value="0.0042405" />
+      <inertia ixx="6.47702116e-07" ixy="-1.40293228e-08" ixz="1.42265295e-11" iyy="1.8972716e-07" iyz="4.64847997e-10" izz="6.48131008e-07" />
+    </inertial>
+    <visual>
+      <origin xyz="0.000231680338 -0.0130480519 -0.00600506612" rpy="1.57180991 -0.000547956009 3.11099696" />
+      <geometry>
+        <capsule radius="0.00978368" length="0.0257352" />
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0.000231680338 -0.0130480519 -0.00600506612" rpy="1.57180991 -0.000547956009 3.11099696" />
+      <geometry>
+        <capsule radius="0.00978368" length="0.0257352" />
+      </geometry>
+    </collision>
+  </link>
+  <link name="L_pinky_intermediate">
+    <inertial>
+      <origin xyz="0.00273239792 -0.0148955912 -0.00496552691" rpy="0 0 0" />
+      <mass value="0.0036036" />
+      <inertia ixx="5.49530544e-07" ixy="-3.23846888e-08" ixz="7.09457277e-11" iyy="8.8917868e-08" iyz="1.01403621e-09" izz="5.51794075e-07" />
+    </inertial>
+    <visual>
+      <origin xyz="0.00273239792 -0.0148955912 -0.00496552691" rpy="1.57298203 -0.0174463995 3.07170464" />
+      <geometry>
+        <capsule radius="0.00710176" length="0.0312754" />
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0.00273239792 -0.0148955912 -0.00496552691" rpy="1.57298203 -0.0174463995 3.07170464" />
+      <geometry>
+        <capsule radius="0.00710176" length="0.0312754" />
+      </geometry>
+    </collision>
+  </link>
+  <link name="L_pinky_tip">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0" />
+      <mass value="0.000989338941" />
+      <inertia ixx="1.63730432e-08" ixy="-6.41817484e-14" ixz="-3.0864571e-12" iyy="1.6372358e-08" iyz="1.27463101e-12" izz="1.63693418e-08" />
+    </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
+      <geometry>
+        <box size="0.00996226688 0.00996383587 0.00996690609" />
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
+      <geometry>
+        <box size="0.00996226688 0.00996383587 0.00996690609" />
+      </geometry>
+    </collision>
+  </link>
+  <joint name="L_thumb_proximal_yaw_joint" type="revolute">
+    <parent link="L_hand_base_link" />
+    <child link="L_thumb_proximal_base" />
+    <origin xyz="-0.01696 -0.0691 0.02045" rpy="-1.57079265 -1.57079265 -3.14159265" />
+    <axis xyz="0 0 1" />
+    <limit lower="-0.1" upper="1.3" effort="1" velocity="0.5" />
+  </joint>
+  <joint name="L_thumb_proximal_pitch_joint" type="revolute">
+    <parent link="L_thumb_proximal_base" />
+    <child link="L_thumb_proximal" />
+    <origin xyz="0.0099867 0.0098242 -0.0089" rpy="-1.5708 0 0.16939" />
+    <axis xyz="0 0 -1" />
+    <limit lower="0" upper="0.5" effort="1" velocity="0.5" />
+  </joint>
+  <joint name="L_thumb_intermediate_joint" type="revolute">
+    <parent link="L_thumb_proximal" />
+    <child link="L_thumb_intermediate" />
+    <origin xyz="0.04407 -0.034553 -0.0008" rpy="0 0 0" />
+    <axis xyz="0 0 -1" />
+    <limit lower="0" upper="0.8" effort="1" velocity="0.5" />
+  </joint>
+  <joint name="L_thumb_distal_joint" type="revolute">
+    <parent link="L_thumb_intermediate" />
+    <child link="L_thumb_distal" />
+    <origin xyz="0.020248 -0.010156 -0.0012" rpy="0 0 0" />
+    <axis xyz="0 0 -1" />
+    <limit lower="0" upper="1.2" effort="1" velocity="0.5" />
+  </joint>
+  <joint name="L_thumb_tip_joint" type="fixed">
+    <parent link="L_thumb_distal" />
+    <child link="L_thumb_tip" />
+    <origin xyz="0.015 -0.013 -0.004" rpy="0 0 0" />
+  </joint>
+  <joint name="L_index_proximal_joint" type="revolute">
+    <parent link="L_hand_base_link" />
+    <child link="L_index_proximal" />
+    <origin xyz="0.00028533 -0.13653 0.032268" rpy="-0.034907 0 0" />
+    <axis xyz="0 0 -1" />
+    <limit lower="0" upper="1.7" effort="1" velocity="0.5" />
+  </joint>
+  <joint name="L_index_intermediate_joint" type="revolute">
+    <parent link="L_index_proximal" />
+    <child link="L_index_intermediate" />
+    <origin xyz="-0.0024229 -0.032041 -0.001" rpy="0 0 0" />
+    <axis xyz="0 0 -1" />
+    <limit lower="0" upper="1.7" effort="1" velocity="0.5" />
+  </joint>
+  <joint name="L_index_tip_joint" type="fixed">
+    <parent link="L_index_intermediate" />
+    <child link="L_index_tip" />
+    <origin xyz="-0.005 -0.04 -0.004" rpy="0 0 0" />
+  </joint>
+  <joint name="L_middle_proximal_joint" type="revolute">
+    <parent link="L_hand_base_link" />
+    <child link="L_middle_proximal" />
+    <origin xyz="0.00028533 -0.1371 0.01295" rpy="0 0 0" />
+    <axis xyz="0 0 -1" />
+    <limit lower="0" upper="1.7" effort="1" velocity="0.5" />
+  </joint>
+  <joint name="L_middle_intermediate_joint" type="revolute">
+    <parent link="L_middle_proximal" />
+    <child link="L_middle_intermediate" />
+    <origin xyz="-0.0024229 -0.032041 -0.001" rpy="0 0 0" />
+    <axis xyz="0 0 -1" />
+    <limit lower="0" upper="1.7" effort="1" velocity="0.5" />
+  </joint>
+  <joint name="L_middle_tip_joint" type="fixed">
+    <parent link="L_middle_intermediate" />
+    <child link="L_middle_tip" />
+    <origin xyz="-0.005 -0.045 -0.004" rpy="0 0 0" />
+  </joint>
+  <joint name="L_ring_proximal_joint" type="revolute">
+    <parent link="L_hand_base_link" />
+    <child link="L_ring_proximal" />
+    <origin xyz="0.00028533 -0.13691 -0.0062872" rpy="0.05236 0 0" />
+    <axis xyz="0 0 -1" />
+    <limit lower="0" upper="1.7" effort="1" velocity="0.5" />
+  </joint>
+  <joint name="L_ring_intermediate_joint" type="revolute">
+    <parent link="L_ring_proximal" />
+    <child link="L_ring_intermediate" />
+    <origin xyz="-0.0024229 -0.032041 -0.001" rpy="0 0 0" />
+    <axis xyz="0 0 -1" />
+    <limit lower="0" upper="1.7" effort="1" velocity="0.5" />
+  </joint>
+  <joint name="L_ring_tip_joint" type="fixed">
+    <parent link="L_ring_intermediate" />
+    <child link="L_ring_tip" />
+    <origin xyz="-0.002 -0.04 -0.004" rpy="0 0 0" />
+  </joint>
+  <joint name="L_pinky_proximal_joint" type="revolute">
+    <parent link="L_hand_base_link" />
+    <child link="L_pinky_proximal" />
+    <origin xyz="0.00028533 -0.13571 -0.025488" rpy="0.10472 0 0" />
+    <axis xyz="0 0 -1" />
+    <limit lower="0" upper="1.7" effort="1" velocity="0.5" />
+  </joint>
+  <joint name="L_pinky_intermediate_joint" type="revolute">
+    <parent link="L_pinky_proximal" />
+    <child link="L_pinky_intermediate" />
+    <origin xyz="-0.0024229 -0.032041 -0.001" rpy="0 0 0" />
+    <axis xyz="0 0 -1" />
+    <limit lower="0" upper="1.7" effort="1" velocity="0.5" />
+  </joint>
+  <joint name="L_pinky_tip_joint" type="fixed">
+    <parent link="L_pinky_intermediate" />
+    <child link="L_pinky_tip" />
+    <origin xyz="-0.002 -0.032 -0.004" rpy="0 0 0" />
+  </joint>
+</robot>
