@@ -2,7 +2,7 @@
 <!-- maniptrans allegro right hand: kinematics from dex-urdf allegro_hand (BSD), commit 93505db3; primitive geometry, masses and inertias by maniptrans tools/build_hand_models.py -->
 <robot name="allegro_right">
   <mujoco>
-    <compiler fusestatic="false" discardvisual="false" />
+    <compiler fusestatic="false" discardvisual="true" />
   </mujoco>
   <link name="base_link">
     <inertial>
@@ -65,20 +65,20 @@
   </link>
   <link name="link_2.0">
     <inertial>
-      <origin xyz="-6.48137944e-05 -0.00109965341 0.0199129726" rpy="0 0 0" />
+      <origin xyz="-3.061617e-21 -5e-05 0.02045" rpy="0 0 0" />
       <mass value="0.0355" />
-      <inertia ixx="9.15690728e-06" ixy="2.88934102e-08" ixz="-1.36183741e-07" iyy="8.95553083e-06" iyz="9.68303694e-07" izz="4.59705066e-06" />
+      <inertia ixx="1.06241146e-05" ixy="-6.24662737e-23" ixz="0" iyy="9.60396292e-06" iyz="0" izz="3.29309833e-06" />
     </inertial>
     <visual>
-      <origin xyz="-6.48137944e-05 -0.00109965341 0.0199129726" rpy="3.11644491 0.209580645 -1.55138647" />
+      <origin xyz="-3.061617e-21 -5e-05 0.02045" rpy="3.14159265 0 0" />
       <geometry>
-        <capsule radius="0.0165211" length="0.0246502" />
+        <box size="0.0196 0.027 0.0535" />
       </geometry>
     </visual>
     <collision>
-      <origin xyz="-6.48137944e-05 -0.00109965341 0.0199129726" rpy="3.11644491 0.209580645 -1.55138647" />
+      <origin xyz="-3.061617e-21 -5e-05 0.02045" rpy="3.14159265 0 0" />
       <geometry>
-        <capsule radius="0.0165211" length="0.0246502" />
+        <box size="0.0196 0.027 0.0535" />
       </geometry>
     </collision>
   </link>
@@ -160,20 +160,20 @@
   </link>
   <link name="link_6.0">
     <inertial>
-      <origin xyz="-6.48137944e-05 -0.00109965341 0.0199129726" rpy="0 0 0" />
+      <origin xyz="-3.061617e-21 -5e-05 0.02045" rpy="0 0 0" />
       <mass value="0.0355" />
-      <inertia ixx="9.15690728e-06" ixy="2.88934102e-08" ixz="-1.36183741e-07" iyy="8.95553083e-06" iyz="9.68303694e-07" izz="4.59705066e-06" />
+      <inertia ixx="1.06241146e-05" ixy="-6.24662737e-23" ixz="0" iyy="9.60396292e-06" iyz="0" izz="3.29309833e-06" />
     </inertial>
     <visual>
-      <origin xyz="-6.48137944e-05 -0.00109965341 0.0199129726" rpy="3.11644491 0.209580645 -1.55138647" />
+      <origin xyz="-3.061617e-21 -5e-05 0.02045" rpy="3.14159265 0 0" />
       <geometry>
-        <capsule radius="0.0165211" length="0.0246502" />
+        <box size="0.0196 0.027 0.0535" />
       </geometry>
     </visual>
     <collision>
-      <origin xyz="-6.48137944e-05 -0.00109965341 0.0199129726" rpy="3.11644491 0.209580645 -1.55138647" />
+      <origin xyz="-3.061617e-21 -5e-05 0.02045" rpy="3.14159265 0 0" />
       <geometry>
-        <capsule radius="0.0165211" length="0.0246502" />
+        <box size="0.0196 0.027 0.0535" />
       </geometry>
     </collision>
   </link>
@@ -255,20 +255,20 @@
   </link>
   <link name="link_10.0">
     <inertial>
-      <origin xyz="-6.48137944e-05 -0.00109965341 0.0199129726" rpy="0 0 0" />
+      <origin xyz="-3.061617e-21 -5e-05 0.02045" rpy="0 0 0" />
       <mass value="0.0355" />
-      <inertia ixx="9.15690728e-06" ixy="2.88934102e-08" ixz="-1.36183741e-07" iyy="8.95553083e-06" iyz="9.68303694e-07" izz="4.59705066e-06" />
+      <inertia ixx="1.06241146e-05" ixy="-6.24662737e-23" ixz="0" iyy="9.60396292e-06" iyz="0" izz="3.29309833e-06" />
     </inertial>
     <visual>
-      <origin xyz="-6.48137944e-05 -0.00109965341 0.0199129726" rpy="3.11644491 0.209580645 -1.55138647" />
+      <origin xyz="-3.061617e-21 -5e-05 0.02045" rpy="3.14159265 0 0" />
       <geometry>
-        <capsule radius="0.0165211" length="0.0246502" />
+        <box size="0.0196 0.027 0.0535" />
       </geometry>
     </visual>
     <collision>
-      <origin xyz="-6.48137944e-05 -0.00109965341 0.0199129726" rpy="3.11644491 0.209580645 -1.55138647" />
+      <origin xyz="-3.061617e-21 -5e-05 0.02045" rpy="3.14159265 0 0" />
       <geometry>
-        <capsule radius="0.0165211" length="0.0246502" />
+        <box size="0.0196 0.027 0.0535" />
       </geometry>
     </collision>
   </link>
@@ -350,20 +350,20 @@
   </link>
   <link name="link_14.0">
     <inertial>
-      <origin xyz="-5.66137236e-05 -0.00104429221 0.0248262977" rpy="0 0 0" />
+      <origin xyz="9.18485099e-21 5e-05 0.02445" rpy="0 0 0" />
       <mass value="0.038" />
-      <inertia ixx="1.38142271e-05" ixy="3.02553517e-08" ixz="2.08998779e-07" iyy="1.36351845e-05" iyz="-1.27115857e-06" izz="5.03825624e-06" />
+      <inertia ixx="1.63122917e-05" ixy="-2.00595921e-22" ixz="0" iyy="1.52202983e-05" iyz="0" izz="3.52500667e-06" />
     </inertial>
     <visual>
-      <origin xyz="-5.66137236e-05 -0.00104429221 0.0248262977" rpy="-3.12030935 -0.14411545 -1.55498418" />
+      <origin xyz="9.18485099e-21 5e-05 0.02445" rpy="3.14159265 0 3.14159265" />
       <geometry>
-        <capsule radius="0.0166179" length="0.0363136" />
+        <box size="0.0196 0.027 0.0665" />
       </geometry>
     </visual>
     <collision>
-      <origin xyz="-5.66137236e-05 -0.00104429221 0.0248262977" rpy="-3.12030935 -0.14411545 -1.55498418" />
+      <origin xyz="9.18485099e-21 5e-05 0.02445" rpy="3.14159265 0 3.14159265" />
       <geometry>
-        <capsule radius="0.0166179" length="0.0363136" />
+        <box size="0.0196 0.027 0.0665" />
       </geometry>
     </collision>
   </link>

@@ -2,7 +2,7 @@
 <!-- maniptrans mano left hand: kinematics from articulated MANO from the mean-shape template skeleton (betas = 0); left = mirror in x; primitive geometry, masses and inertias by maniptrans tools/build_hand_models.py -->
 <robot name="mano_hand">
   <mujoco>
-    <compiler fusestatic="false" discardvisual="false" />
+    <compiler fusestatic="false" discardvisual="true" />
   </mujoco>
   <link name="wrist">
     <inertial>

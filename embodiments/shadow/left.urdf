@@ -2,7 +2,7 @@
 <!-- maniptrans shadow left hand: kinematics from dex-urdf shadow_hand, no-arm variant (Apache-2.0), commit 93505db3; primitive geometry, masses and inertias by maniptrans tools/build_hand_models.py -->
 <robot name="shadow_left">
   <mujoco>
-    <compiler fusestatic="false" discardvisual="false" />
+    <compiler fusestatic="false" discardvisual="true" />
   </mujoco>
   <link name="palm">
     <inertial>
@@ -256,20 +256,20 @@
   <link name="rftip" />
   <link name="lfmetacarpal">
     <inertial>
-      <origin xyz="-0.0361271108 8.78234282e-05 0.0191629322" rpy="0 0 0" />
+      <origin xyz="-0.0372525606 0.000248412483 0.0144267602" rpy="0 0 0" />
       <mass value="0.03" />
-      <inertia ixx="7.17574575e-06" ixy="1.74669871e-07" ixz="2.9542585e-06" iyy="1.0233617e-05" iyz="-1.68204318e-07" izz="7.39865794e-06" />
+      <inertia ixx="7.43466183e-06" ixy="-6.23329983e-10" ixz="3.88277255e-06" iyy="1.52043244e-05" iyz="3.73574252e-10" izz="1.0301185e-05" />
     </inertial>
     <visual>
-      <origin xyz="-0.0361271108 8.78234282e-05 0.0191629322" rpy="-0.108977098 -0.799308089 0.0945782226" />
+      <origin xyz="-0.0372525606 0.000248412483 0.0144267602" rpy="-2.1793857 2.09513985e-05 -1.57072657" />
       <geometry>
-        <capsule radius="0.017753" length="0.0313671" />
+        <box size="0.02250121 0.0372198995 0.06853035" />
       </geometry>
     </visual>
     <collision>
-      <origin xyz="-0.0361271108 8.78234282e-05 0.0191629322" rpy="-0.108977098 -0.799308089 0.0945782226" />
+      <origin xyz="-0.0372525606 0.000248412483 0.0144267602" rpy="-2.1793857 2.09513985e-05 -1.57072657" />
       <geometry>
-        <capsule radius="0.017753" length="0.0313671" />
+        <box size="0.02250121 0.0372198995 0.06853035" />
       </geometry>
     </collision>
   </link>

@@ -2,7 +2,7 @@
 <!-- maniptrans shadow right hand: kinematics from dex-urdf shadow_hand, no-arm variant (Apache-2.0), commit 93505db3; primitive geometry, masses and inertias by maniptrans tools/build_hand_models.py -->
 <robot name="shadow_right">
   <mujoco>
-    <compiler fusestatic="false" discardvisual="false" />
+    <compiler fusestatic="false" discardvisual="true" />
   </mujoco>
   <link name="palm">
     <inertial>
@@ -256,20 +256,20 @@
   <link name="rftip" />
   <link name="lfmetacarpal">
     <inertial>
-      <origin xyz="0.0358763414 0.000313717785 0.0195061718" rpy="0 0 0" />
+      <origin xyz="0.03731148 9.29085766e-05 0.0144706767" rpy="0 0 0" />
       <mass value="0.03" />
-      <inertia ixx="7.00189021e-06" ixy="-1.86561216e-07" ixz="-3.06720107e-06" iyy="1.01347763e-05" iyz="-1.82006574e-07" izz="7.1535273e-06" />
+      <inertia ixx="7.43313072e-06" ixy="-6.68239058e-08" ixz="-3.88435636e-06" iyy="1.52093687e-05" iyz="-4.82380378e-08" izz="1.03007951e-05" />
     </inertial>
     <visual>
-      <origin xyz="0.0358763414 0.000313717785 0.0195061718" rpy="0.182393991 -0.782072548 2.94488914" />
+      <origin xyz="0.03731148 9.29085766e-05 0.0144706767" rpy="-2.1793758 0.00500517867 1.57688885" />
       <geometry>
-        <capsule radius="0.0170405" length="0.0326899" />
+        <box size="0.0224644608 0.0372244106 0.0685445122" />
       </geometry>
     </visual>
     <collision>
-      <origin xyz="0.0358763414 0.000313717785 0.0195061718" rpy="0.182393991 -0.782072548 2.94488914" />
+      <origin xyz="0.03731148 9.29085766e-05 0.0144706767" rpy="-2.1793758 0.00500517867 1.57688885" />
       <geometry>
-        <capsule radius="0.0170405" length="0.0326899" />
+        <box size="0.0224644608 0.0372244106 0.0685445122" />
       </geometry>
     </collision>
   </link>

@@ -112,12 +112,15 @@ class Primitive:
         return np.array([ixx, ixx, izz])
 
 
-def fit_primitive(points: np.ndarray, elongation: float = 1.6, radius_quantile: float = 0.9) -> Primitive:
-    """Fit a capsule (elongated clouds) or an oriented box (flat/compact clouds) to a point cloud.
+def fit_primitive(
+    points: np.ndarray, elongation: float = 1.6, roundness: float = 1.4, radius_quantile: float = 0.9
+) -> Primitive:
+    """Fit a capsule (elongated, round clouds) or an oriented box (flat/compact clouds) to a point cloud.
 
     Args:
         points: ``(N, 3)`` surface points in the link frame, metres.
         elongation: ratio of the largest to the second principal extent above which a capsule is used.
+        roundness: largest ratio of the two cross-section extents for which a capsule is used.
         radius_quantile: quantile of the radial distances from the capsule axis used as its radius
             (below 1 so that thin flanges do not inflate the whole link).
 
@@ -133,7 +136,7 @@ def fit_primitive(points: np.ndarray, elongation: float = 1.6, radius_quantile: 
     lo, hi = local.min(axis=0), local.max(axis=0)
     extent = hi - lo
     mid = (lo + hi) / 2.0
-    if extent[0] > elongation * extent[1]:
+    if extent[0] > elongation * extent[1] and extent[1] < roundness * extent[2]:
         # capsule along the first principal axis; MuJoCo capsules run along local z
         radial = np.linalg.norm(local[:, 1:] - mid[1:], axis=1)
         radius = float(max(np.quantile(radial, radius_quantile), 1e-3))
@@ -344,7 +347,7 @@ def write_urdf(model: RobotModel, path: str | Path, header: str = "", fusestatic
     """
     robot = ET.Element("robot", name=model.name)
     mj = ET.SubElement(robot, "mujoco")
-    ET.SubElement(mj, "compiler", fusestatic=str(fusestatic).lower(), discardvisual="false")
+    ET.SubElement(mj, "compiler", fusestatic=str(fusestatic).lower(), discardvisual="true")
     for lk in model.links:
         el = ET.SubElement(robot, "link", name=lk.name)
         if lk.mass > 0:
