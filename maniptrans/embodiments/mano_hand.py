@@ -81,6 +81,7 @@ def build_mano_model(joints16, tips5, name: str = "mano_hand") -> RobotModel:
 
     Returns:
         The 22-DoF model rooted at link ``wrist`` (origin at joint 0); mirror it for the left hand.
+
     """
     J = np.asarray(joints16, dtype=float)
     tips = np.asarray(tips5, dtype=float)

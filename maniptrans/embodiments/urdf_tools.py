@@ -34,6 +34,7 @@ def load_urdf(path: str | Path, load_meshes: bool = False) -> yourdfpy.URDF:
 
     Returns:
         The parsed URDF (capsules appear as cylinders of equal radius and length).
+
     """
     path = Path(path)
     text = path.read_text()
@@ -79,6 +80,7 @@ class Primitive:
         size: capsule ``(radius, length)`` (length of the cylinder part, along local z), box full sizes
             ``(x, y, z)``, sphere ``(radius,)``; metres.
         pose: ``(4, 4)`` transform from the primitive frame to the link frame.
+
     """
 
     kind: str
@@ -126,6 +128,7 @@ def fit_primitive(
 
     Returns:
         The fitted primitive.
+
     """
     centre = points.mean(axis=0)
     _, _, vt = np.linalg.svd(points - centre, full_matrices=False)
@@ -230,6 +233,7 @@ def inertial_from_primitives(link: LinkModel, mass: float | None, density: float
         link: link to update in place.
         mass: total mass in kg; ``None`` uses ``density`` times the primitives' volume.
         density: kg/m^3, used for the split between primitives (and the total when ``mass`` is None).
+
     """
     vols = np.array([p.volume() for p in link.primitives])
     total = float(mass) if mass is not None else float(vols.sum() * density)
@@ -261,6 +265,7 @@ def primitive_model_from_urdf(
 
     Returns:
         The model; write it with :func:`write_urdf`.
+
     """
     urdf = load_urdf(src, load_meshes=True)
     links = []
@@ -306,6 +311,7 @@ def mirror_model(model: RobotModel, axis: str = "y", rename: dict[str, str] | No
 
     Returns:
         The mirrored model.
+
     """
     M = np.eye(4)
     M[MIRROR_AXES[axis], MIRROR_AXES[axis]] = -1.0
@@ -344,6 +350,7 @@ def write_urdf(model: RobotModel, path: str | Path, header: str = "", fusestatic
         header: a comment placed at the top (provenance).
         fusestatic: MuJoCo compiler flag written into the ``<mujoco>`` extension; False keeps fixed
             frames such as fingertip links as bodies.
+
     """
     robot = ET.Element("robot", name=model.name)
     mj = ET.SubElement(robot, "mujoco")

@@ -1,0 +1,8 @@
+# Render the scene (both hands and one object on the table) offscreen to a PNG in the run directory.
+defaults:
+  - view_schema
+  - _self_
+
+sides: [right, left]
+objects:
+  - {mesh: box, size: [0.06, 0.06, 0.10], pos: [0.0, 0.0, 0.05]}

@@ -1,0 +1,79 @@
+"""Batched rigid-body math in torch. Quaternions are wxyz (MuJoCo's convention), angles in radians."""
+
+from __future__ import annotations
+
+import math
+
+import torch
+
+_AXES = {"x": 0, "y": 1, "z": 2}
+
+
+def quat_to_matrix(q: torch.Tensor) -> torch.Tensor:
+    """Rotation matrices ``(..., 3, 3)`` from unit quaternions ``(..., 4)`` (wxyz)."""
+    q = q / q.norm(dim=-1, keepdim=True)
+    w, x, y, z = q.unbind(-1)
+    return torch.stack(
+        [
+            1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
+            2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+            2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y),
+        ],
+        dim=-1,
+    ).reshape(*q.shape[:-1], 3, 3)
+
+
+def matrix_to_quat(R: torch.Tensor) -> torch.Tensor:
+    """Unit quaternions ``(..., 4)`` (wxyz, w >= 0) from rotation matrices ``(..., 3, 3)``."""
+    m = R.reshape(*R.shape[:-2], 9)
+    m00, m01, m02, m10, m11, m12, m20, m21, m22 = m.unbind(-1)
+    cand = torch.stack(
+        [
+            torch.stack([1 + m00 + m11 + m22, m21 - m12, m02 - m20, m10 - m01], -1),
+            torch.stack([m21 - m12, 1 + m00 - m11 - m22, m01 + m10, m02 + m20], -1),
+            torch.stack([m02 - m20, m01 + m10, 1 - m00 + m11 - m22, m12 + m21], -1),
+            torch.stack([m10 - m01, m02 + m20, m12 + m21, 1 - m00 - m11 + m22], -1),
+        ],
+        dim=-2,
+    )
+    best = torch.stack([m00 + m11 + m22, m00, m11, m22], -1).argmax(-1)
+    q = torch.gather(cand, -2, best[..., None, None].expand(*best.shape, 1, 4)).squeeze(-2)
+    q = q / q.norm(dim=-1, keepdim=True)
+    return torch.where(q[..., :1] < 0, -q, q)
+
+
+def axis_angle_matrix(axis: torch.Tensor, angle: torch.Tensor) -> torch.Tensor:
+    """Rotation matrices ``(..., 3, 3)`` about unit ``axis`` ``(3,)`` by ``angle`` ``(...)`` (Rodrigues)."""
+    c, s = torch.cos(angle)[..., None, None], torch.sin(angle)[..., None, None]
+    x, y, z = axis
+    zero = torch.zeros((), dtype=axis.dtype, device=axis.device)
+    K = torch.stack([zero, -z, y, z, zero, -x, -y, x, zero]).reshape(3, 3)
+    eye = torch.eye(3, dtype=axis.dtype, device=axis.device)
+    return eye + s * K + (1 - c) * (K @ K)
+
+
+def axis_rotations_matrix(rotations: list[tuple[str, float]], dtype=torch.float64) -> torch.Tensor:
+    """Product ``R_1 @ R_2 @ ...`` of elementary rotations ``[(axis, degrees), ...]`` as ``(3, 3)``."""
+    R = torch.eye(3, dtype=dtype)
+    for axis, deg in rotations:
+        if axis not in _AXES:
+            raise ValueError(f"rotation axis must be one of x, y, z; got {axis!r}")
+        a = torch.zeros(3, dtype=dtype)
+        a[_AXES[axis]] = 1.0
+        R = R @ axis_angle_matrix(a, torch.tensor(math.radians(deg), dtype=dtype))
+    return R
+
+
+def quat_mul(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+    """Hamilton product ``a * b`` of quaternions ``(..., 4)`` (wxyz)."""
+    aw, ax, ay, az = a.unbind(-1)
+    bw, bx, by, bz = b.unbind(-1)
+    return torch.stack(
+        [
+            aw * bw - ax * bx - ay * by - az * bz,
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+        ],
+        dim=-1,
+    )

@@ -1,0 +1,239 @@
+"""Compose the simulation scene with ``mujoco.MjSpec``: hands on floating wrists, a table, rigid objects.
+
+Each hand is attached under the prefix ``"<side>/"`` with a free joint at its root, six world-frame
+force/torque motors on that joint (site transmission against a world reference site, REFERENCE.md section 3)
+and one position actuator per finger joint. Objects are free bodies whose collision geoms are their convex
+parts. Collision filtering uses contype/conaffinity bits: hand-object, object-table and object-object always
+collide, hand-table per config, hand self-collision per embodiment, hand-hand never.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from maniptrans.config import SimConfig
+from maniptrans.data.objects import RigidObject
+from maniptrans.embodiments import Embodiment, Hand
+
+# collision bits
+TABLE_BIT, OBJECT_BIT, RIGHT_BIT, LEFT_BIT = 1, 2, 4, 8
+HAND_BITS = {"right": RIGHT_BIT, "left": LEFT_BIT}
+WORLD_SITE = "world_reference"
+
+#: Default human-wrist poses (MANO frame -> world) for a palm-down hand whose fingers point along +x.
+DEFAULT_WRIST_ROT = {
+    "right": np.array([[-1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]]),
+    "left": np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]]),
+}
+DEFAULT_WRIST_POS = {"right": np.array([-0.13, -0.06, 0.13]), "left": np.array([-0.13, 0.06, 0.13])}
+
+
+@dataclass
+class HandIndex:
+    """Where one hand lives in the compiled scene (all indices into the scene model's arrays)."""
+
+    side: str
+    hand: Hand
+    prefix: str
+    root_body: int
+    qpos_root: slice  # 7 values: position (3) + quaternion wxyz (4)
+    dof_root: slice  # 6 values: linear (3, world frame) + angular (3, local frame)
+    qpos_joints: np.ndarray  # (n_joints,)
+    dof_joints: np.ndarray  # (n_joints,)
+    wrist_actuators: np.ndarray  # (6,): force xyz, torque xyz (world frame)
+    joint_actuators: np.ndarray  # (n_joints,)
+    bodies: np.ndarray  # (n_bodies,) every body of the hand
+
+
+@dataclass
+class ObjectIndex:
+    """Where one object lives in the compiled scene."""
+
+    name: str
+    obj: RigidObject
+    body: int
+    qpos: slice  # 7
+    dof: slice  # 6
+
+
+@dataclass
+class Scene:
+    """A compiled scene and the indices of its parts."""
+
+    spec: mujoco.MjSpec
+    model: mujoco.MjModel
+    hands: dict[str, HandIndex]
+    objects: dict[str, ObjectIndex] = field(default_factory=dict)
+
+    def default_qpos(self) -> np.ndarray:
+        """``(nq,)`` the model's reference configuration (hands at their default poses, objects placed)."""
+        return self.model.qpos0.copy()
+
+
+def _root_pose(hand: Hand, side: str) -> tuple[np.ndarray, np.ndarray]:
+    import torch
+
+    from maniptrans.geometry import matrix_to_quat
+
+    wq = matrix_to_quat(torch.as_tensor(DEFAULT_WRIST_ROT[side], dtype=torch.float32))[None]
+    pos, quat = hand.root_pose_from_wrist(torch.as_tensor(DEFAULT_WRIST_POS[side], dtype=torch.float32)[None], wq)
+    return pos[0].double().numpy(), quat[0].double().numpy()
+
+
+def _add_hand(spec: mujoco.MjSpec, hand: Hand, side: str, emb: Embodiment, sim: SimConfig) -> None:
+    prefix = f"{side}/"
+    hand_spec = hand.spec()
+    root = hand_spec.body(hand.root_body)
+    pos, quat = _root_pose(hand, side)
+    frame = spec.worldbody.add_frame(pos=pos, quat=quat)
+    body = frame.attach_body(root, prefix, "")
+    body.add_freejoint(name=f"{prefix}root")
+    body.add_site(name=f"{prefix}root_site")
+    bit = HAND_BITS[side]
+    affinity = OBJECT_BIT | (TABLE_BIT if sim.hand_table_contact else 0) | (bit if emb.cfg.self_collision else 0)
+    for b in [body, *body.find_all(mujoco.mjtObj.mjOBJ_BODY)]:
+        b.gravcomp = 0.0 if sim.hand_gravity else 1.0
+    for g in body.find_all(mujoco.mjtObj.mjOBJ_GEOM):
+        g.contype, g.conaffinity = bit, affinity
+        g.friction = [sim.friction.hand, g.friction[1], g.friction[2]]
+        g.group = 2  # rendered by default (groups 0-2)
+        g.rgba = [0.85, 0.75, 0.62, 1.0] if side == "right" else [0.62, 0.72, 0.85, 1.0]
+    for j in body.find_all(mujoco.mjtObj.mjOBJ_JOINT):
+        if j.type != mujoco.mjtJoint.mjJNT_FREE:
+            j.armature = emb.cfg.pd.armature
+            j.damping = [emb.cfg.pd.joint_damping, 0.0, 0.0]  # MuJoCo 4: (linear, polynomial terms)
+    for k, axis in enumerate("xyz"):
+        for kind, gear in (("force", sim.wrist.force_gear), ("torque", sim.wrist.torque_gear)):
+            g6 = [0.0] * 6
+            g6[k + (0 if kind == "force" else 3)] = gear
+            act = spec.add_actuator(name=f"{prefix}wrist_{kind}_{axis}", trntype=mujoco.mjtTrn.mjTRN_SITE,
+                                    target=f"{prefix}root_site", refsite=WORLD_SITE, gear=g6)
+            act.ctrllimited, act.ctrlrange = True, [-1.0, 1.0]
+    for jn in hand.joint_names:
+        act = spec.add_actuator(name=f"{prefix}{jn}", trntype=mujoco.mjtTrn.mjTRN_JOINT, target=f"{prefix}{jn}")
+        act.set_to_position(kp=1.0, kv=0.1, inheritrange=True)
+
+
+def _add_object(spec: mujoco.MjSpec, obj: RigidObject, pos, quat, sim: SimConfig) -> None:
+    body = spec.worldbody.add_body(name=obj.name, pos=list(pos), quat=list(quat))
+    body.add_freejoint(name=f"{obj.name}/root")
+    volume = sum(abs(h.volume) for h in obj.hulls)
+    for i, hull in enumerate(obj.hulls):
+        mesh_name = f"{obj.name}/hull{i}"
+        spec.add_mesh(name=mesh_name, uservert=np.asarray(hull.vertices, dtype=np.float32).ravel(),
+                      userface=np.asarray(hull.faces, dtype=np.int32).ravel(), maxhullvert=sim.max_hull_vertices)
+        body.add_geom(name=mesh_name, type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh_name,
+                      density=obj.mass / volume, contype=OBJECT_BIT,
+                      conaffinity=OBJECT_BIT | RIGHT_BIT | LEFT_BIT | TABLE_BIT,
+                      friction=[sim.friction.object, 0.005, 0.0001], rgba=[0.35, 0.6, 0.35, 1.0], group=1)
+
+
+def build_scene(
+    embodiment: Embodiment,
+    sides: Sequence[str] = ("right",),
+    objects: Sequence[RigidObject] = (),
+    sim: SimConfig | None = None,
+    object_poses: Sequence[tuple[Sequence[float], Sequence[float]]] | None = None,
+) -> Scene:
+    """Build and compile a scene.
+
+    Args:
+        embodiment: the hand plugin.
+        sides: ``("right",)``, ``("left",)`` or ``("right", "left")``.
+        objects: zero to two rigid objects.
+        sim: physics settings (defaults of :class:`SimConfig` when None).
+        object_poses: ``[(pos (3,), quat wxyz (4,)), ...]`` per object; default: on the table at the origin.
+
+    Returns:
+        The compiled :class:`Scene`; PD gains are set per joint (see :class:`maniptrans.config.PDConfig`).
+
+    """
+    sim = sim or SimConfig()
+    if len(objects) > 2:
+        raise ValueError(f"a scene holds at most two objects, got {len(objects)}")
+    spec = mujoco.MjSpec()
+    spec.modelname = f"{embodiment.name}_{'_'.join(sides)}"
+    spec.option.timestep = sim.timestep
+    spec.option.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{sim.integrator.upper()}")
+    spec.option.cone = getattr(mujoco.mjtCone, f"mjCONE_{sim.cone.upper()}")
+    spec.option.iterations = sim.iterations
+    spec.compiler.balanceinertia = True
+    spec.worldbody.add_site(name=WORLD_SITE)
+    spec.worldbody.add_light(name="top", pos=[0, 0, 1.5], dir=[0, 0, -1])
+    spec.worldbody.add_camera(name="overview", pos=[0.55, -0.55, 0.5], xyaxes=[0.707, 0.707, 0, -0.35, 0.35, 0.87])
+    tx, ty, tz = sim.table_size
+    spec.worldbody.add_geom(name="table", type=mujoco.mjtGeom.mjGEOM_BOX, size=[tx / 2, ty / 2, tz / 2],
+                            pos=[0, 0, -tz / 2], contype=TABLE_BIT, conaffinity=OBJECT_BIT | RIGHT_BIT | LEFT_BIT,
+                            priority=1, friction=[sim.friction.table, 0.005, 0.0001], rgba=[0.55, 0.45, 0.35, 1])
+    for side in sides:
+        _add_hand(spec, embodiment.hand(side), side, embodiment, sim)
+    for i, obj in enumerate(objects):
+        if object_poses is not None:
+            pos, quat = object_poses[i]
+        else:
+            pos, quat = (0.0, 0.0, float(-obj.mesh.bounds[0, 2]) + 1e-3), (1.0, 0.0, 0.0, 0.0)
+        _add_object(spec, obj, pos, quat, sim)
+    model = spec.compile()
+    scene = Scene(spec, model, {}, {})
+    for side in sides:
+        scene.hands[side] = _index_hand(model, embodiment.hand(side), side)
+    for obj in objects:
+        jnt = model.joint(f"{obj.name}/root")
+        scene.objects[obj.name] = ObjectIndex(obj.name, obj, model.body(obj.name).id,
+                                              slice(jnt.qposadr[0], jnt.qposadr[0] + 7),
+                                              slice(jnt.dofadr[0], jnt.dofadr[0] + 6))
+    _set_gains(scene, embodiment, sim)
+    return scene
+
+
+def _index_hand(model: mujoco.MjModel, hand: Hand, side: str) -> HandIndex:
+    prefix = f"{side}/"
+    root = model.joint(f"{prefix}root")
+    joints = [model.joint(prefix + n) for n in hand.joint_names]
+    root_body = model.body(prefix + hand.root_body).id
+    bodies = [b for b in range(model.nbody) if model.body_rootid[b] == root_body]
+    return HandIndex(
+        side=side,
+        hand=hand,
+        prefix=prefix,
+        root_body=root_body,
+        qpos_root=slice(root.qposadr[0], root.qposadr[0] + 7),
+        dof_root=slice(root.dofadr[0], root.dofadr[0] + 6),
+        qpos_joints=np.array([j.qposadr[0] for j in joints]),
+        dof_joints=np.array([j.dofadr[0] for j in joints]),
+        wrist_actuators=np.array([model.actuator(f"{prefix}wrist_{k}_{a}").id
+                                  for k in ("force", "torque") for a in "xyz"]),
+        joint_actuators=np.array([model.actuator(prefix + n).id for n in hand.joint_names]),
+        bodies=np.array(bodies),
+    )
+
+
+def _set_gains(scene: Scene, emb: Embodiment, sim: SimConfig) -> None:
+    """Finger PD gains (explicit, or critically damped at ``pd.frequency`` from the effective inertia) and
+    wrist damping (``wrist.*_damping`` per second, times the hand's mass / rotational inertia).
+    """
+    m = scene.model
+    d = mujoco.MjData(m)
+    for h in scene.hands.values():
+        lo, hi = m.jnt_range[[m.dof_jntid[i] for i in h.dof_joints]].T
+        d.qpos[h.qpos_joints] = (lo + hi) / 2
+    mujoco.mj_forward(m, d)
+    M = np.zeros((m.nv, m.nv))
+    mujoco.mj_fullM(m, d, M)
+    pd = emb.cfg.pd
+    for h in scene.hands.values():
+        inertia = np.diag(M)[h.dof_joints]
+        kp = np.full_like(inertia, pd.stiffness) if pd.stiffness is not None else inertia * (2 * math.pi * pd.frequency) ** 2
+        kd = np.full_like(inertia, pd.damping) if pd.damping is not None else 2 * pd.damping_ratio * np.sqrt(kp * inertia)
+        m.actuator_gainprm[h.joint_actuators, 0] = kp
+        m.actuator_biasprm[h.joint_actuators, 1] = -kp
+        m.actuator_biasprm[h.joint_actuators, 2] = -kd
+        mass = m.body_subtreemass[h.root_body]
+        rot_inertia = np.diag(M)[h.dof_root][3:]
+        m.dof_damping[h.dof_root.start : h.dof_root.start + 3] = sim.wrist.linear_damping * mass
+        m.dof_damping[h.dof_root.start + 3 : h.dof_root.stop] = sim.wrist.angular_damping * rot_inertia
