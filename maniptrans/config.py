@@ -16,8 +16,11 @@ from omegaconf import MISSING, OmegaConf
 #: The 21 human hand keypoints, in the order used everywhere (REFERENCE.md section 1).
 KEYPOINT_NAMES: tuple[str, ...] = (
     "wrist",
-    *(f"{f}_{j}" for f in ("thumb", "index", "middle", "ring", "pinky")
-      for j in ("proximal", "intermediate", "distal", "tip")),
+    *(
+        f"{f}_{j}"
+        for f in ("thumb", "index", "middle", "ring", "pinky")
+        for j in ("proximal", "intermediate", "distal", "tip")
+    ),
 )
 FINGERS: tuple[str, ...] = ("thumb", "index", "middle", "ring", "pinky")
 SIDES: tuple[str, ...] = ("right", "left")
@@ -57,7 +60,7 @@ class SideConfig:
 
     The robot root orientation is ``R_human_wrist @ R``, with ``R`` the product of ``wrist_rotation`` in order
     (human wrist in MANO's frame: right hand fingers along -x, palm facing -y); ``wrist_translation`` is where
-    the human wrist lies in the robot root frame, so the root sits at ``p_wrist - R_root @ wrist_translation``.
+    the human wrist lies in the robot root frame: the root sits at ``p_wrist - R_root @ wrist_translation``.
     ``mirror_offsets`` (x, y or z) reflects the local offsets of the keypoint map and fingertips across that
     link-frame axis for this side, for mirrored hands whose offsets are declared once for the right side.
     """
@@ -99,8 +102,13 @@ class RewardGroupConfig:
 
 
 def _default_groups() -> dict[str, RewardGroupConfig]:
-    tips = {"thumb": (0.9, 100.0, 0.04), "index": (0.8, 90.0, 0.045), "middle": (0.75, 80.0, 0.05),
-            "ring": (0.6, 60.0, 0.06), "pinky": (0.6, 60.0, 0.06)}
+    tips = {
+        "thumb": (0.9, 100.0, 0.04),
+        "index": (0.8, 90.0, 0.045),
+        "middle": (0.75, 80.0, 0.05),
+        "ring": (0.6, 60.0, 0.06),
+        "pinky": (0.6, 60.0, 0.06),
+    }
     groups = {f"{f}_tip": RewardGroupConfig([f"{f}_tip"], w, d, t) for f, (w, d, t) in tips.items()}
     groups["level_1"] = RewardGroupConfig([f"{f}_proximal" for f in FINGERS], 0.5, 50.0, 0.07)
     groups["level_2"] = RewardGroupConfig(
@@ -133,8 +141,9 @@ class EmbodimentConfig:
 # --------------------------------------------------------------------------------------------- sim
 @dataclass
 class FrictionConfig:
-    """Sliding friction per geom class. MuJoCo uses the larger of two geoms' values unless priorities
-    differ; the table has priority, so object-table uses ``table``. Defaults reproduce PhysX's averaging of
+    """Sliding friction per geom class.
+
+    MuJoCo uses the larger of two geoms' values unless priorities differ; the table has priority, so object-table uses ``table``. Defaults reproduce PhysX's averaging of
     the official values (hand 4.0, object 2.0, table 0.1): hand-object 3.0, object-table 1.05.
     """
 
@@ -189,8 +198,9 @@ class InfoStageConfig(StageConfig):
 
 @dataclass
 class ObjectConfig:
-    """A rigid object: a mesh file, or a primitive ``box``/``cylinder``/``sphere`` with ``size`` (metres:
-    box full extents, cylinder ``[radius, height]``, sphere ``[radius]``).
+    """A rigid object: a mesh file, or a primitive ``box``/``cylinder``/``sphere`` with ``size``.
+
+    Sizes in metres: box full extents, cylinder ``[radius, height]``, sphere ``[radius]``).
     """
 
     mesh: str = "box"

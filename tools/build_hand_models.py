@@ -40,7 +40,9 @@ VENDOR = {
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--reference", default=str(ROOT.parent / "shared"), help="reference folder (assets/, data/)")
+    ap.add_argument(
+        "--reference", default=str(ROOT.parent / "shared"), help="reference folder (assets/, data/)"
+    )
     ap.add_argument("--hands", nargs="*", default=["inspire", "shadow", "allegro", "mano"])
     args = ap.parse_args()
     ref = Path(args.reference)
@@ -49,18 +51,24 @@ def main() -> None:
         out.mkdir(parents=True, exist_ok=True)
         if hand == "mano":
             data = json.loads((ref / "data/human/mano_reference/mano_reference_joints.json").read_text())
-            right = build_mano_model(data["right"]["template_joints16_flat"], data["right"]["tips5_flat_artigrasp"])
+            right = build_mano_model(
+                data["right"]["template_joints16_flat"], data["right"]["tips5_flat_artigrasp"]
+            )
             models = {"right": right, "left": mirror_model(right, axis="x")}
             src = "articulated MANO from the mean-shape template skeleton (betas = 0); left = mirror in x"
         else:
             models = {side: primitive_model_from_urdf(ref / VENDOR[hand][side]) for side in ("right", "left")}
             src = VENDOR[hand]["source"]
         for side, model in models.items():
-            header = (f"maniptrans {hand} {side} hand: kinematics from {src}; primitive geometry, masses and "
-                      "inertias by maniptrans tools/build_hand_models.py")
+            header = (
+                f"maniptrans {hand} {side} hand: kinematics from {src}; primitive geometry, masses and "
+                "inertias by maniptrans tools/build_hand_models.py"
+            )
             write_urdf(model, out / f"{side}.urdf", header=header)
-            print(f"wrote {out / f'{side}.urdf'}: {len(model.links)} links, "
-                  f"{sum(j.kind != 'fixed' for j in model.joints)} joints")
+            print(
+                f"wrote {out / f'{side}.urdf'}: {len(model.links)} links, "
+                f"{sum(j.kind != 'fixed' for j in model.joints)} joints"
+            )
 
 
 if __name__ == "__main__":

@@ -58,7 +58,9 @@ def load_mesh(path: str | Path) -> trimesh.Trimesh:
     return mesh
 
 
-def convex_parts(mesh: trimesh.Trimesh, max_hulls: int = 32, threshold: float = 0.07) -> list[trimesh.Trimesh]:
+def convex_parts(
+    mesh: trimesh.Trimesh, max_hulls: int = 32, threshold: float = 0.07
+) -> list[trimesh.Trimesh]:
     """Convex decomposition for collision: the mesh itself when convex, else CoACD (cached by mesh hash).
 
     A CoACD failure falls back to the single convex hull, with a warning.
@@ -84,16 +86,21 @@ def convex_parts(mesh: trimesh.Trimesh, max_hulls: int = 32, threshold: float = 
     try:
         import coacd
 
-        parts = coacd.run_coacd(coacd.Mesh(mesh.vertices, mesh.faces), threshold=threshold,
-                                max_convex_hull=max_hulls)
+        parts = coacd.run_coacd(
+            coacd.Mesh(mesh.vertices, mesh.faces), threshold=threshold, max_convex_hull=max_hulls
+        )
         hulls = [trimesh.Trimesh(v, f) for v, f in parts]
     except Exception as e:  # CoACD can fail on degenerate input
         warnings.warn(f"CoACD failed ({e}); using the single convex hull", stacklevel=2)
         hulls = [mesh.convex_hull]
     cached.parent.mkdir(parents=True, exist_ok=True)
     tmp = cached.with_suffix(".tmp.npz")
-    np.savez(tmp, n=len(hulls), **{f"v{i}": h.vertices for i, h in enumerate(hulls)},
-             **{f"f{i}": h.faces for i, h in enumerate(hulls)})
+    np.savez(
+        tmp,
+        n=len(hulls),
+        **{f"v{i}": h.vertices for i, h in enumerate(hulls)},
+        **{f"f{i}": h.faces for i, h in enumerate(hulls)},
+    )
     tmp.replace(cached)
     return hulls
 
@@ -116,8 +123,14 @@ class RigidObject:
     mass: float
 
     @classmethod
-    def from_mesh(cls, name: str, mesh: trimesh.Trimesh, mass: float | None = None,
-                  max_hulls: int = 32, threshold: float = 0.07) -> RigidObject:
+    def from_mesh(
+        cls,
+        name: str,
+        mesh: trimesh.Trimesh,
+        mass: float | None = None,
+        max_hulls: int = 32,
+        threshold: float = 0.07,
+    ) -> RigidObject:
         """Decompose ``mesh`` and give it ``mass`` (default: density 200 kg/m^3, at most 0.5 kg)."""
         if mass is None:
             volume = abs(mesh.volume) if mesh.is_volume else abs(mesh.convex_hull.volume)

@@ -3,4 +3,11 @@
 from maniptrans.embodiments.embodiment import Embodiment, EmbodimentError, Hand, load_embodiment_yaml
 from maniptrans.embodiments.registry import list_embodiments, load_embodiment
 
-__all__ = ["Embodiment", "EmbodimentError", "Hand", "list_embodiments", "load_embodiment", "load_embodiment_yaml"]
+__all__ = [
+    "Embodiment",
+    "EmbodimentError",
+    "Hand",
+    "list_embodiments",
+    "load_embodiment",
+    "load_embodiment_yaml",
+]

@@ -90,8 +90,9 @@ class Hand:
         try:
             return self.spec().compile()
         except Exception as e:  # MuJoCo raises ValueError with the compiler's message
-            raise EmbodimentError(f"{self.yaml_file}: key '{self.side}.urdf': {self.urdf_path} "
-                                  f"does not compile in MuJoCo: {e}") from None
+            raise EmbodimentError(
+                f"{self.yaml_file}: key '{self.side}.urdf': {self.urdf_path} does not compile in MuJoCo: {e}"
+            ) from None
 
     @functools.cached_property
     def joint_limits(self) -> torch.Tensor:
@@ -128,7 +129,7 @@ class Hand:
 
     @functools.cached_property
     def keypoint_points(self) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """The tracked points of the keypoint map: ``(keypoint index (P,), link index (P,), offset (P, 3))``."""
+        """Tracked points of the keypoint map: ``(keypoint index (P,), link index (P,), offset (P, 3))``."""
         kp, links, offs = [], [], []
         for k, name in enumerate(KEYPOINT_NAMES):
             for bp in self.cfg.keypoints.get(name, []):
@@ -251,7 +252,9 @@ class Embodiment:
         if missing_kp:
             problems.append(f"key 'keypoints': missing entries {missing_kp} (list [] for no robot body)")
         for k in unknown_kp:
-            problems.append(f"key 'keypoints.{k}': not a keypoint name; expected one of {list(KEYPOINT_NAMES)}")
+            problems.append(
+                f"key 'keypoints.{k}': not a keypoint name; expected one of {list(KEYPOINT_NAMES)}"
+            )
         for f in FINGERS:
             if f not in cfg.fingertips:
                 problems.append(f"key 'fingertips': missing finger '{f}'")
@@ -270,21 +273,29 @@ class Embodiment:
 
             def need_body(key: str, local: str, hand=hand, bodies=bodies, side=side) -> None:
                 if hand.name(local) not in bodies:
-                    problems.append(f"key '{key}': body '{hand.name(local)}' ({side}) not in {hand.urdf_path.name}"
-                                    + _did_you_mean(hand.name(local), bodies))
+                    problems.append(
+                        f"key '{key}': body '{hand.name(local)}' ({side}) not in {hand.urdf_path.name}"
+                        + _did_you_mean(hand.name(local), bodies)
+                    )
 
             need_body("root_body", cfg.root_body)
             if hand.name(cfg.root_body) in bodies and m.body(hand.name(cfg.root_body)).parentid[0] != 0:
-                problems.append(f"key 'root_body': '{hand.name(cfg.root_body)}' is not the root link of "
-                                f"{hand.urdf_path.name}")
+                problems.append(
+                    f"key 'root_body': '{hand.name(cfg.root_body)}' is not the root link of "
+                    f"{hand.urdf_path.name}"
+                )
             for j in cfg.joints:
                 if hand.name(j) not in joints:
-                    problems.append(f"key 'joints': joint '{hand.name(j)}' ({side}) not in {hand.urdf_path.name}"
-                                    + _did_you_mean(hand.name(j), list(joints)))
+                    problems.append(
+                        f"key 'joints': joint '{hand.name(j)}' ({side}) not in {hand.urdf_path.name}"
+                        + _did_you_mean(hand.name(j), list(joints))
+                    )
             declared = {hand.name(j) for j in cfg.joints}
             for jn, jt in joints.items():
                 if jt in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE) and jn not in declared:
-                    problems.append(f"key 'joints': movable joint '{jn}' of {hand.urdf_path.name} is not declared")
+                    problems.append(
+                        f"key 'joints': movable joint '{jn}' of {hand.urdf_path.name} is not declared"
+                    )
             for k, pts in cfg.keypoints.items():
                 for i, bp in enumerate(pts):
                     need_body(f"keypoints.{k}[{i}].body", bp.body)
@@ -293,14 +304,20 @@ class Embodiment:
             for i, b in enumerate(cfg.contact_bodies):
                 need_body(f"contact_bodies[{i}]", b)
             if hand.side_cfg.mirror_offsets not in (None, "x", "y", "z"):
-                problems.append(f"key '{side}.mirror_offsets': expected x, y, z or null, "
-                                f"got '{hand.side_cfg.mirror_offsets}'")
+                problems.append(
+                    f"key '{side}.mirror_offsets': expected x, y, z or null, "
+                    f"got '{hand.side_cfg.mirror_offsets}'"
+                )
             for i, r in enumerate(hand.side_cfg.wrist_rotation):
                 if r.axis not in ("x", "y", "z"):
-                    problems.append(f"key '{side}.wrist_rotation[{i}].axis': expected x, y or z, got '{r.axis}'")
+                    problems.append(
+                        f"key '{side}.wrist_rotation[{i}].axis': expected x, y or z, got '{r.axis}'"
+                    )
         if problems:
-            raise EmbodimentError(f"{self.yaml_file or '<embodiment config>'}: embodiment '{self.name}' does not "
-                                  "match its model:\n  - " + "\n  - ".join(problems))
+            raise EmbodimentError(
+                f"{self.yaml_file or '<embodiment config>'}: embodiment '{self.name}' does not "
+                "match its model:\n  - " + "\n  - ".join(problems)
+            )
         return self
 
     def describe(self) -> str:
@@ -310,8 +327,10 @@ class Embodiment:
             lines.append(f"  {self.cfg.description}")
         for side, hand in self.hands.items():
             lim = hand.joint_limits.numpy()
-            lines.append(f"\n[{side}] urdf={hand.urdf_path.name} root={hand.root_body} dof={hand.num_joints} "
-                         f"mass={hand.mass:.3f} kg bodies={hand.model.nbody - 1}")
+            lines.append(
+                f"\n[{side}] urdf={hand.urdf_path.name} root={hand.root_body} dof={hand.num_joints} "
+                f"mass={hand.mass:.3f} kg bodies={hand.model.nbody - 1}"
+            )
             lines.append(f"  {'joint':<34}{'lower':>9}{'upper':>9}")
             for n, (lo, hi) in zip(hand.joint_names, lim, strict=True):
                 lines.append(f"  {n:<34}{lo:>9.4f}{hi:>9.4f}")
@@ -320,8 +339,11 @@ class Embodiment:
                 pts = self.cfg.keypoints.get(k, [])
                 desc = ", ".join(hand.name(p.body) + _fmt_offset(hand._offset(p)) for p in pts) or "-"
                 lines.append(f"    {k:<22}{desc}")
-            tips = ", ".join(f"{f}={hand.name(self.cfg.fingertips[f].body)}"
-                             f"{_fmt_offset(hand._offset(self.cfg.fingertips[f]))}" for f in FINGERS)
+            tips = ", ".join(
+                f"{f}={hand.name(self.cfg.fingertips[f].body)}"
+                f"{_fmt_offset(hand._offset(self.cfg.fingertips[f]))}"
+                for f in FINGERS
+            )
             lines.append(f"  fingertips: {tips}")
             lines.append(f"  contact bodies: {', '.join(hand.name(b) for b in self.cfg.contact_bodies)}")
         return "\n".join(lines)

@@ -8,7 +8,7 @@ wrist joint, so the human-wrist-to-robot-root alignment is the identity. Joints 
 - thumb: ``thumb_1x``, ``thumb_1y``, ``thumb_1z`` (CMC), ``thumb_2y``, ``thumb_2z`` (MCP), ``thumb_3`` (IP,
   about the axis perpendicular to the distal bone and the palm normal).
 
-Link names follow the 21-keypoint names (``index_proximal``, ..., ``thumb_tip``) with massless-ish helper links
+Link names follow the 21-keypoint names (``index_proximal``, ..., ``thumb_tip``) with light helper links
 (``<f>_proximal_y``, ``thumb_proximal_x``, ...) between the axes of multi-DoF joints. Any skeleton in the MANO
 joint order (16 joints + 5 tips) works, so per-subject shapes can be built the same way.
 """
@@ -36,8 +36,12 @@ FINGERS = {
 }
 FINGER_LIMITS = {"1y": (-0.1745, 0.1745), "1z": (0.0, 1.571), "2": (0.0, 1.745), "3": (0.0, 1.396)}
 THUMB_LIMITS = {
-    "1x": (-0.6, 0.6), "1y": (-0.6, 0.6), "1z": (-0.6, 0.9),
-    "2y": (-0.5, 0.5), "2z": (-0.4, 1.0), "3": (0.0, 1.396),
+    "1x": (-0.6, 0.6),
+    "1y": (-0.6, 0.6),
+    "1z": (-0.6, 0.9),
+    "2y": (-0.5, 0.5),
+    "2z": (-0.4, 1.0),
+    "3": (0.0, 1.396),
 }
 BONE_RADIUS = {"thumb": (0.0105, 0.0095, 0.0085), "other": (0.0090, 0.0080, 0.0072)}
 HELPER_MASS = 1e-4  # kg, for the links between the axes of a multi-DoF joint
@@ -91,7 +95,9 @@ def build_mano_model(joints16, tips5, name: str = "mano_hand") -> RobotModel:
     joints: list[JointModel] = []
 
     palm_pts = J[[0, 1, 4, 7, 10]] - wrist
-    offsets = np.array([[dx, dy, dz] for dx in (-0.01, 0.01) for dy in (-0.011, 0.011) for dz in (-0.01, 0.01)])
+    offsets = np.array(
+        [[dx, dy, dz] for dx in (-0.01, 0.01) for dy in (-0.011, 0.011) for dz in (-0.01, 0.01)]
+    )
     palm = LinkModel("wrist", [fit_primitive((palm_pts[:, None, :] + offsets[None]).reshape(-1, 3))])
     inertial_from_primitives(palm, None, DENSITY)
     links.append(palm)
@@ -100,7 +106,11 @@ def build_mano_model(joints16, tips5, name: str = "mano_hand") -> RobotModel:
         pts = [J[p], J[i], J[d], tips[t]]
         radii = BONE_RADIUS["thumb" if finger == "thumb" else "other"]
         if finger == "thumb":
-            axes_1 = [("1x", np.array([1.0, 0, 0])), ("1y", np.array([0, 1.0, 0])), ("1z", np.array([0, 0, 1.0]))]
+            axes_1 = [
+                ("1x", np.array([1.0, 0, 0])),
+                ("1y", np.array([0, 1.0, 0])),
+                ("1z", np.array([0, 0, 1.0])),
+            ]
             axes_2 = [("2y", np.array([0, 1.0, 0])), ("2z", np.array([0, 0, 1.0]))]
             distal_dir = tips[t] - J[d]
             ip_axis = np.cross(distal_dir, palm_normal)
@@ -121,11 +131,24 @@ def build_mano_model(joints16, tips5, name: str = "mano_hand") -> RobotModel:
                 child = link_name if last else f"{link_name}_{jname[-1]}"
                 origin = _translation(pts[level] - parent_pos) if k == 0 else np.eye(4)
                 lo, hi = limits[jname]
-                joints.append(JointModel(f"{finger}_{jname}", "revolute", parent, child, origin, axis,
-                                         lo, hi, effort=5.0, velocity=10.0))
+                joints.append(
+                    JointModel(
+                        f"{finger}_{jname}",
+                        "revolute",
+                        parent,
+                        child,
+                        origin,
+                        axis,
+                        lo,
+                        hi,
+                        effort=5.0,
+                        velocity=10.0,
+                    )
+                )
                 if last:
-                    link = LinkModel(child, [_capsule_between(np.zeros(3), pts[level + 1] - pts[level],
-                                                              radii[level])])
+                    link = LinkModel(
+                        child, [_capsule_between(np.zeros(3), pts[level + 1] - pts[level], radii[level])]
+                    )
                     inertial_from_primitives(link, None, DENSITY)
                     links.append(link)
                 else:
@@ -133,6 +156,13 @@ def build_mano_model(joints16, tips5, name: str = "mano_hand") -> RobotModel:
                 parent = child
             parent_pos = pts[level]
         links.append(LinkModel(f"{finger}_tip"))
-        joints.append(JointModel(f"{finger}_tip_joint", "fixed", f"{finger}_distal", f"{finger}_tip",
-                                 _translation(tips[t] - J[d])))
+        joints.append(
+            JointModel(
+                f"{finger}_tip_joint",
+                "fixed",
+                f"{finger}_distal",
+                f"{finger}_tip",
+                _translation(tips[t] - J[d]),
+            )
+        )
     return RobotModel(name, links, joints)

@@ -155,7 +155,7 @@ def fit_primitive(
 
 
 def link_points(urdf: yourdfpy.URDF, link_name: str, n: int = 3000, seed: int = 0) -> np.ndarray | None:
-    """Sample surface points ``(N, 3)`` of a link's geometry in the link frame (meshes first, then primitives)."""
+    """Sample surface points ``(N, 3)`` of a link's geometry, link frame (meshes first, then primitives)."""
     link = urdf.link_map[link_name]
     # meshes describe the link; primitive visuals are often markers (e.g. axis indicators)
     mesh_visuals = [g for g in link.visuals if g.geometry.mesh is not None]
@@ -275,7 +275,9 @@ def primitive_model_from_urdf(
         if pts is not None:
             model.primitives.append(fit_primitive(pts))
             vendor_mass = lk.inertial.mass if (lk.inertial is not None and keep_vendor_mass) else None
-            inertial_from_primitives(model, vendor_mass if vendor_mass and vendor_mass > 1e-6 else None, density)
+            inertial_from_primitives(
+                model, vendor_mass if vendor_mass and vendor_mass > 1e-6 else None, density
+            )
         links.append(model)
     joints = []
     for j in urdf.robot.joints:
@@ -331,8 +333,18 @@ def mirror_model(model: RobotModel, axis: str = "y", rename: dict[str, str] | No
     for j in model.joints:
         axis_vec = -(m3 @ j.axis) if j.kind in ("revolute", "continuous") else m3 @ j.axis
         joints.append(
-            JointModel(nm(j.name), j.kind, nm(j.parent), nm(j.child), M @ j.origin @ M, axis_vec,
-                       j.lower, j.upper, j.effort, j.velocity)
+            JointModel(
+                nm(j.name),
+                j.kind,
+                nm(j.parent),
+                nm(j.child),
+                M @ j.origin @ M,
+                axis_vec,
+                j.lower,
+                j.upper,
+                j.effort,
+                j.velocity,
+            )
         )
     return RobotModel(nm(model.name), links, joints)
 
@@ -362,8 +374,16 @@ def write_urdf(model: RobotModel, path: str | Path, header: str = "", fusestatic
             ET.SubElement(ine, "origin", xyz=_fmt(lk.com), rpy="0 0 0")
             ET.SubElement(ine, "mass", value=f"{lk.mass:.9g}")
             I = lk.inertia
-            ET.SubElement(ine, "inertia", ixx=f"{I[0,0]:.9g}", ixy=f"{I[0,1]:.9g}", ixz=f"{I[0,2]:.9g}",
-                          iyy=f"{I[1,1]:.9g}", iyz=f"{I[1,2]:.9g}", izz=f"{I[2,2]:.9g}")
+            ET.SubElement(
+                ine,
+                "inertia",
+                ixx=f"{I[0, 0]:.9g}",
+                ixy=f"{I[0, 1]:.9g}",
+                ixz=f"{I[0, 2]:.9g}",
+                iyy=f"{I[1, 1]:.9g}",
+                iyz=f"{I[1, 2]:.9g}",
+                izz=f"{I[2, 2]:.9g}",
+            )
         for p in lk.primitives:
             xyz, rpy = matrix_to_origin(p.pose)
             for tag in ("visual", "collision"):
@@ -381,12 +401,22 @@ def write_urdf(model: RobotModel, path: str | Path, header: str = "", fusestatic
         ET.SubElement(el, "parent", link=j.parent)
         ET.SubElement(el, "child", link=j.child)
         xyz, rpy = matrix_to_origin(j.origin)
-        ET.SubElement(el, "origin", xyz=_fmt(np.where(np.abs(xyz) < 1e-12, 0.0, xyz)),
-                      rpy=_fmt(np.where(np.abs(rpy) < 1e-12, 0.0, rpy)))
+        ET.SubElement(
+            el,
+            "origin",
+            xyz=_fmt(np.where(np.abs(xyz) < 1e-12, 0.0, xyz)),
+            rpy=_fmt(np.where(np.abs(rpy) < 1e-12, 0.0, rpy)),
+        )
         if j.kind != "fixed":
             ET.SubElement(el, "axis", xyz=_fmt(j.axis))
-            ET.SubElement(el, "limit", lower=f"{j.lower:.9g}", upper=f"{j.upper:.9g}",
-                          effort=f"{j.effort:.6g}", velocity=f"{j.velocity:.6g}")
+            ET.SubElement(
+                el,
+                "limit",
+                lower=f"{j.lower:.9g}",
+                upper=f"{j.upper:.9g}",
+                effort=f"{j.effort:.6g}",
+                velocity=f"{j.velocity:.6g}",
+            )
     ET.indent(robot)
     text = ET.tostring(robot, encoding="unicode")
     if header:

@@ -27,8 +27,14 @@ def make_renderer(model: mujoco.MjModel, width: int, height: int) -> mujoco.Rend
         ) from None
 
 
-def render_png(model: mujoco.MjModel, data: mujoco.MjData, path: str | Path, camera: str | int = -1,
-               width: int = 640, height: int = 480) -> Path:
+def render_png(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    path: str | Path,
+    camera: str | int = -1,
+    width: int = 640,
+    height: int = 480,
+) -> Path:
     """Render one frame to a PNG (written to a temporary name, then renamed).
 
     Args:

@@ -81,7 +81,9 @@ def _root_pose(hand: Hand, side: str) -> tuple[np.ndarray, np.ndarray]:
     from maniptrans.geometry import matrix_to_quat
 
     wq = matrix_to_quat(torch.as_tensor(DEFAULT_WRIST_ROT[side], dtype=torch.float32))[None]
-    pos, quat = hand.root_pose_from_wrist(torch.as_tensor(DEFAULT_WRIST_POS[side], dtype=torch.float32)[None], wq)
+    pos, quat = hand.root_pose_from_wrist(
+        torch.as_tensor(DEFAULT_WRIST_POS[side], dtype=torch.float32)[None], wq
+    )
     return pos[0].double().numpy(), quat[0].double().numpy()
 
 
@@ -95,7 +97,9 @@ def _add_hand(spec: mujoco.MjSpec, hand: Hand, side: str, emb: Embodiment, sim: 
     body.add_freejoint(name=f"{prefix}root")
     body.add_site(name=f"{prefix}root_site")
     bit = HAND_BITS[side]
-    affinity = OBJECT_BIT | (TABLE_BIT if sim.hand_table_contact else 0) | (bit if emb.cfg.self_collision else 0)
+    affinity = (
+        OBJECT_BIT | (TABLE_BIT if sim.hand_table_contact else 0) | (bit if emb.cfg.self_collision else 0)
+    )
     for b in [body, *body.find_all(mujoco.mjtObj.mjOBJ_BODY)]:
         b.gravcomp = 0.0 if sim.hand_gravity else 1.0
     for g in body.find_all(mujoco.mjtObj.mjOBJ_GEOM):
@@ -111,11 +115,18 @@ def _add_hand(spec: mujoco.MjSpec, hand: Hand, side: str, emb: Embodiment, sim: 
         for kind, gear in (("force", sim.wrist.force_gear), ("torque", sim.wrist.torque_gear)):
             g6 = [0.0] * 6
             g6[k + (0 if kind == "force" else 3)] = gear
-            act = spec.add_actuator(name=f"{prefix}wrist_{kind}_{axis}", trntype=mujoco.mjtTrn.mjTRN_SITE,
-                                    target=f"{prefix}root_site", refsite=WORLD_SITE, gear=g6)
+            act = spec.add_actuator(
+                name=f"{prefix}wrist_{kind}_{axis}",
+                trntype=mujoco.mjtTrn.mjTRN_SITE,
+                target=f"{prefix}root_site",
+                refsite=WORLD_SITE,
+                gear=g6,
+            )
             act.ctrllimited, act.ctrlrange = True, [-1.0, 1.0]
     for jn in hand.joint_names:
-        act = spec.add_actuator(name=f"{prefix}{jn}", trntype=mujoco.mjtTrn.mjTRN_JOINT, target=f"{prefix}{jn}")
+        act = spec.add_actuator(
+            name=f"{prefix}{jn}", trntype=mujoco.mjtTrn.mjTRN_JOINT, target=f"{prefix}{jn}"
+        )
         act.set_to_position(kp=1.0, kv=0.1, inheritrange=True)
 
 
@@ -125,12 +136,23 @@ def _add_object(spec: mujoco.MjSpec, obj: RigidObject, pos, quat, sim: SimConfig
     volume = sum(abs(h.volume) for h in obj.hulls)
     for i, hull in enumerate(obj.hulls):
         mesh_name = f"{obj.name}/hull{i}"
-        spec.add_mesh(name=mesh_name, uservert=np.asarray(hull.vertices, dtype=np.float32).ravel(),
-                      userface=np.asarray(hull.faces, dtype=np.int32).ravel(), maxhullvert=sim.max_hull_vertices)
-        body.add_geom(name=mesh_name, type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh_name,
-                      density=obj.mass / volume, contype=OBJECT_BIT,
-                      conaffinity=OBJECT_BIT | RIGHT_BIT | LEFT_BIT | TABLE_BIT,
-                      friction=[sim.friction.object, 0.005, 0.0001], rgba=[0.35, 0.6, 0.35, 1.0], group=1)
+        spec.add_mesh(
+            name=mesh_name,
+            uservert=np.asarray(hull.vertices, dtype=np.float32).ravel(),
+            userface=np.asarray(hull.faces, dtype=np.int32).ravel(),
+            maxhullvert=sim.max_hull_vertices,
+        )
+        body.add_geom(
+            name=mesh_name,
+            type=mujoco.mjtGeom.mjGEOM_MESH,
+            meshname=mesh_name,
+            density=obj.mass / volume,
+            contype=OBJECT_BIT,
+            conaffinity=OBJECT_BIT | RIGHT_BIT | LEFT_BIT | TABLE_BIT,
+            friction=[sim.friction.object, 0.005, 0.0001],
+            rgba=[0.35, 0.6, 0.35, 1.0],
+            group=1,
+        )
 
 
 def build_scene(
@@ -165,11 +187,21 @@ def build_scene(
     spec.compiler.balanceinertia = True
     spec.worldbody.add_site(name=WORLD_SITE)
     spec.worldbody.add_light(name="top", pos=[0, 0, 1.5], dir=[0, 0, -1])
-    spec.worldbody.add_camera(name="overview", pos=[0.55, -0.55, 0.5], xyaxes=[0.707, 0.707, 0, -0.35, 0.35, 0.87])
+    spec.worldbody.add_camera(
+        name="overview", pos=[0.55, -0.55, 0.5], xyaxes=[0.707, 0.707, 0, -0.35, 0.35, 0.87]
+    )
     tx, ty, tz = sim.table_size
-    spec.worldbody.add_geom(name="table", type=mujoco.mjtGeom.mjGEOM_BOX, size=[tx / 2, ty / 2, tz / 2],
-                            pos=[0, 0, -tz / 2], contype=TABLE_BIT, conaffinity=OBJECT_BIT | RIGHT_BIT | LEFT_BIT,
-                            priority=1, friction=[sim.friction.table, 0.005, 0.0001], rgba=[0.55, 0.45, 0.35, 1])
+    spec.worldbody.add_geom(
+        name="table",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[tx / 2, ty / 2, tz / 2],
+        pos=[0, 0, -tz / 2],
+        contype=TABLE_BIT,
+        conaffinity=OBJECT_BIT | RIGHT_BIT | LEFT_BIT,
+        priority=1,
+        friction=[sim.friction.table, 0.005, 0.0001],
+        rgba=[0.55, 0.45, 0.35, 1],
+    )
     for side in sides:
         _add_hand(spec, embodiment.hand(side), side, embodiment, sim)
     for i, obj in enumerate(objects):
@@ -184,9 +216,13 @@ def build_scene(
         scene.hands[side] = _index_hand(model, embodiment.hand(side), side)
     for obj in objects:
         jnt = model.joint(f"{obj.name}/root")
-        scene.objects[obj.name] = ObjectIndex(obj.name, obj, model.body(obj.name).id,
-                                              slice(jnt.qposadr[0], jnt.qposadr[0] + 7),
-                                              slice(jnt.dofadr[0], jnt.dofadr[0] + 6))
+        scene.objects[obj.name] = ObjectIndex(
+            obj.name,
+            obj,
+            model.body(obj.name).id,
+            slice(jnt.qposadr[0], jnt.qposadr[0] + 7),
+            slice(jnt.dofadr[0], jnt.dofadr[0] + 6),
+        )
     _set_gains(scene, embodiment, sim)
     return scene
 
@@ -206,16 +242,18 @@ def _index_hand(model: mujoco.MjModel, hand: Hand, side: str) -> HandIndex:
         dof_root=slice(root.dofadr[0], root.dofadr[0] + 6),
         qpos_joints=np.array([j.qposadr[0] for j in joints]),
         dof_joints=np.array([j.dofadr[0] for j in joints]),
-        wrist_actuators=np.array([model.actuator(f"{prefix}wrist_{k}_{a}").id
-                                  for k in ("force", "torque") for a in "xyz"]),
+        wrist_actuators=np.array(
+            [model.actuator(f"{prefix}wrist_{k}_{a}").id for k in ("force", "torque") for a in "xyz"]
+        ),
         joint_actuators=np.array([model.actuator(prefix + n).id for n in hand.joint_names]),
         bodies=np.array(bodies),
     )
 
 
 def _set_gains(scene: Scene, emb: Embodiment, sim: SimConfig) -> None:
-    """Finger PD gains (explicit, or critically damped at ``pd.frequency`` from the effective inertia) and
-    wrist damping (``wrist.*_damping`` per second, times the hand's mass / rotational inertia).
+    """Set finger PD gains and wrist damping.
+
+    Finger gains are explicit, or critically damped at ``pd.frequency`` from the effective inertia; wrist damping is (``wrist.*_damping`` per second, times the hand's mass / rotational inertia).
     """
     m = scene.model
     d = mujoco.MjData(m)
@@ -228,8 +266,16 @@ def _set_gains(scene: Scene, emb: Embodiment, sim: SimConfig) -> None:
     pd = emb.cfg.pd
     for h in scene.hands.values():
         inertia = np.diag(M)[h.dof_joints]
-        kp = np.full_like(inertia, pd.stiffness) if pd.stiffness is not None else inertia * (2 * math.pi * pd.frequency) ** 2
-        kd = np.full_like(inertia, pd.damping) if pd.damping is not None else 2 * pd.damping_ratio * np.sqrt(kp * inertia)
+        kp = (
+            np.full_like(inertia, pd.stiffness)
+            if pd.stiffness is not None
+            else inertia * (2 * math.pi * pd.frequency) ** 2
+        )
+        kd = (
+            np.full_like(inertia, pd.damping)
+            if pd.damping is not None
+            else 2 * pd.damping_ratio * np.sqrt(kp * inertia)
+        )
         m.actuator_gainprm[h.joint_actuators, 0] = kp
         m.actuator_biasprm[h.joint_actuators, 1] = -kp
         m.actuator_biasprm[h.joint_actuators, 2] = -kd
