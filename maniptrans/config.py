@@ -143,8 +143,9 @@ class EmbodimentConfig:
 class FrictionConfig:
     """Sliding friction per geom class.
 
-    MuJoCo uses the larger of two geoms' values unless priorities differ; the table has priority, so object-table uses ``table``. Defaults reproduce PhysX's averaging of
-    the official values (hand 4.0, object 2.0, table 0.1): hand-object 3.0, object-table 1.05.
+    MuJoCo uses the larger of two geoms' values unless priorities differ; the table has priority, so
+    object-table uses ``table``. Defaults reproduce PhysX's averaging of the official values (hand 4.0,
+    object 2.0, table 0.1): hand-object 3.0, object-table 1.05.
     """
 
     hand: float = 3.0

@@ -253,7 +253,8 @@ def _index_hand(model: mujoco.MjModel, hand: Hand, side: str) -> HandIndex:
 def _set_gains(scene: Scene, emb: Embodiment, sim: SimConfig) -> None:
     """Set finger PD gains and wrist damping.
 
-    Finger gains are explicit, or critically damped at ``pd.frequency`` from the effective inertia; wrist damping is (``wrist.*_damping`` per second, times the hand's mass / rotational inertia).
+    Finger gains are explicit, or critically damped at ``pd.frequency`` from each joint's effective inertia
+    at the mid pose; wrist damping is ``wrist.*_damping`` (1/s) times the hand's mass or rotational inertia.
     """
     m = scene.model
     d = mujoco.MjData(m)
