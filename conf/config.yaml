@@ -17,3 +17,11 @@ hydra:
   sweep:
     dir: ${maniptrans_root:}/outputs/multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
     subdir: ${hydra.job.num}_${hydra:runtime.choices.stage}_${hydra:runtime.choices.embodiment}
+  help:
+    app_name: maniptrans
+    header: |-
+      maniptrans: transfer human hand-object motion to dexterous robot hands (ManipTrans in MuJoCo).
+      Usage: python -m maniptrans [group=option ...] [key=value ...]   (-m for a sweep, --cfg job to print)
+      Options named *_schema are the typed schemas the YAMLs build on, not choices.
+    footer: |-
+      Stages: stage=info prints a hand, stage=view renders the scene. Docs: README.md.

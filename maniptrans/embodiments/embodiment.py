@@ -82,6 +82,10 @@ class Hand:
         spec.compiler.discardvisual = True
         spec.compiler.balanceinertia = True
         spec.meshdir = str(self.urdf_path.parent)
+        # URDF <mimic> tags become joint equalities; every declared joint is simulated independently
+        # (as in the official code, where Isaac Gym ignores mimic)
+        for eq in list(spec.equalities):
+            spec.delete(eq)
         return spec
 
     @functools.cached_property
@@ -269,7 +273,7 @@ class Embodiment:
                 problems.append(str(e).split(": ", 1)[1])
                 continue
             bodies = [m.body(i).name for i in range(m.nbody)]
-            joints = {m.joint(i).name: m.jnt_type[i] for i in range(m.njnt)}
+            joints = {m.joint(i).name: int(m.jnt_type[i]) for i in range(m.njnt)}
 
             def need_body(key: str, local: str, hand=hand, bodies=bodies, side=side) -> None:
                 if hand.name(local) not in bodies:
@@ -292,7 +296,10 @@ class Embodiment:
                     )
             declared = {hand.name(j) for j in cfg.joints}
             for jn, jt in joints.items():
-                if jt in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE) and jn not in declared:
+                if (
+                    jt in (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
+                    and jn not in declared
+                ):
                     problems.append(
                         f"key 'joints': movable joint '{jn}' of {hand.urdf_path.name} is not declared"
                     )

@@ -1,0 +1,27 @@
+"""Shared fixtures: the reference folder (../shared) and small helpers."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+ROOT = Path(__file__).resolve().parents[1]
+SHARED = Path(os.environ.get("MANIPTRANS_REFERENCE", ROOT.parent / "shared"))
+
+
+@pytest.fixture(scope="session")
+def shared() -> Path:
+    """The reference folder with vendor hand models and human data; tests skip when it is absent."""
+    if not (SHARED / "assets" / "hands").is_dir():
+        pytest.skip(f"reference folder not found at {SHARED} (set MANIPTRANS_REFERENCE to its path)")
+    return SHARED
+
+
+@pytest.fixture(scope="session")
+def root() -> Path:
+    """The repository root."""
+    return ROOT

@@ -1,0 +1,113 @@
+"""End-to-end runs of ``python -m maniptrans`` from a foreign working directory."""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from tests.three_finger_hand import write_hand
+
+SHADOW_JOINTS = (
+    [f"{f}J{k}" for f in ("FF", "MF", "RF") for k in (4, 3, 2, 1)]
+    + [f"LFJ{k}" for k in (5, 4, 3, 2, 1)]
+    + [f"THJ{k}" for k in (5, 4, 3, 2, 1)]
+)
+
+
+def run_app(args, cwd, check=True):
+    env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl"), "HYDRA_FULL_ERROR": "0"}
+    proc = subprocess.run(
+        [sys.executable, "-m", "maniptrans", *args],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    if check and proc.returncode != 0:
+        raise AssertionError(f"exit {proc.returncode}\nstdout:\n{proc.stdout}\nstderr:\n{proc.stderr}")
+    return proc
+
+
+def test_info_prints_the_shadow_joints_and_saves_config(tmp_path):
+    run_dir = tmp_path / "run"
+    proc = run_app(["embodiment=shadow", "stage=info", f"hydra.run.dir={run_dir}"], cwd=tmp_path)
+    for j in SHADOW_JOINTS:
+        assert f"\n  {j} " in proc.stdout
+    assert "dof=22" in proc.stdout
+    result = json.loads((run_dir / "result.json").read_text())
+    assert result["dof"] == {"right": 22, "left": 22}
+    resolved = (run_dir / "resolved_config.yaml").read_text()
+    assert "name: shadow" in resolved and "${" not in resolved
+
+
+def test_multirun_over_four_hands(tmp_path):
+    sweep = tmp_path / "sweep"
+    run_app(
+        ["-m", "embodiment=inspire,shadow,allegro,mano", "stage=info", f"hydra.sweep.dir={sweep}"],
+        cwd=tmp_path,
+    )
+    results = sorted(sweep.glob("*/result.json"))
+    assert len(results) == 4
+    assert {json.loads(p.read_text())["embodiment"] for p in results} == {
+        "inspire",
+        "shadow",
+        "allegro",
+        "mano",
+    }
+
+
+def test_help_and_cfg_job_from_any_directory(tmp_path):
+    help_text = run_app(["--help"], cwd=tmp_path).stdout
+    groups = next(line for line in help_text.splitlines() if line.startswith("embodiment: "))
+    assert {"allegro", "inspire", "mano", "shadow"} <= set(groups.split(": ")[1].split(", "))
+    assert "stage=info" in help_text
+    job = run_app(["--cfg", "job", "embodiment=mano"], cwd=tmp_path).stdout
+    assert "name: mano" in job and "timestep:" in job
+
+
+def test_console_script_is_installed(tmp_path):
+    exe = shutil.which("maniptrans") or str(Path(sys.executable).parent / "maniptrans")
+    if not Path(exe).exists():
+        pytest.skip("package not installed with its console script")
+    proc = subprocess.run([exe, "--cfg", "job"], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0 and "embodiment:" in proc.stdout
+
+
+def test_added_hand_works_through_the_app(tmp_path):
+    conf = write_hand(tmp_path / "myproject")
+    base = ["embodiment=tri", f"hydra.searchpath=[file://{conf}]"]
+    proc = run_app([*base, "stage=info", f"hydra.run.dir={tmp_path / 'info'}"], cwd=tmp_path)
+    assert "embodiment: tri" in proc.stdout and "dof=6" in proc.stdout
+    view = run_app([*base, "stage=view", f"hydra.run.dir={tmp_path / 'view'}"], cwd=tmp_path)
+    result = json.loads((tmp_path / "view" / "result.json").read_text())
+    if result["status"] == "ok":
+        assert (tmp_path / "view" / "scene.png").stat().st_size > 1000
+    else:
+        assert "offscreen rendering failed" in result["reason"], view.stderr
+
+
+def test_misspelled_body_fails_with_file_key_and_name(tmp_path):
+    conf = write_hand(tmp_path / "myproject", body_typo=True)
+    proc = run_app(
+        ["embodiment=tri", f"hydra.searchpath=[file://{conf}]", f"hydra.run.dir={tmp_path / 'r'}"],
+        cwd=tmp_path,
+        check=False,
+    )
+    assert proc.returncode != 0
+    err = proc.stderr + proc.stdout
+    assert str(conf / "embodiment" / "tri.yaml") in err
+    assert "keypoints.thumb_proximal[0].body" in err and "a1x" in err
+
+
+def test_typo_in_yaml_key_fails_at_compose(tmp_path):
+    conf = write_hand(tmp_path / "myproject")
+    yaml = conf / "embodiment" / "tri.yaml"
+    yaml.write_text(yaml.read_text().replace("root_body:", "root_bodyy:"))
+    proc = run_app(["embodiment=tri", f"hydra.searchpath=[file://{conf}]"], cwd=tmp_path, check=False)
+    assert proc.returncode != 0
+    assert "Key 'root_bodyy' not in 'EmbodimentConfig'" in proc.stderr

@@ -1,0 +1,60 @@
+import pytest
+
+from maniptrans.embodiments import EmbodimentError, list_embodiments, load_embodiment, load_embodiment_yaml
+from maniptrans.sim.scene import build_scene
+from tests.three_finger_hand import write_hand
+
+
+def test_new_hand_from_yaml_and_urdf_only(tmp_path):
+    conf = write_hand(tmp_path)
+    assert "tri" in list_embodiments([conf])
+    emb = load_embodiment("tri", [conf])
+    hand = emb.hand("right")
+    assert hand.num_joints == 6
+    assert hand.keypoint_mask.sum() == 10
+    scene = build_scene(emb, ("right", "left"))
+    assert scene.model.nu == 2 * (6 + 6)
+
+
+def test_misspelled_body_names_file_key_and_body(tmp_path):
+    conf = write_hand(tmp_path, body_typo=True)
+    yaml = conf / "embodiment" / "tri.yaml"
+    with pytest.raises(EmbodimentError) as err:
+        load_embodiment_yaml(yaml)
+    msg = str(err.value)
+    assert str(yaml) in msg
+    assert "keypoints.thumb_proximal[0].body" in msg
+    assert "'a1x'" in msg and "did you mean 'a1'" in msg
+
+
+def test_unknown_key_and_wrong_type_name_the_file(tmp_path):
+    conf = write_hand(tmp_path)
+    yaml = conf / "embodiment" / "tri.yaml"
+    yaml.write_text(yaml.read_text().replace("root_body: palm", "root_bdy: palm"))
+    with pytest.raises(EmbodimentError, match="root_bdy") as err:
+        load_embodiment_yaml(yaml)
+    assert str(yaml) in str(err.value)
+    yaml.write_text(yaml.read_text().replace("root_bdy: palm", "root_body: palm\nself_collision: maybe"))
+    with pytest.raises(EmbodimentError, match="self_collision"):
+        load_embodiment_yaml(yaml)
+
+
+def test_missing_urdf_lists_where_it_looked(tmp_path):
+    conf = write_hand(tmp_path)
+    (tmp_path / "embodiments" / "tri" / "right.urdf").unlink()
+    with pytest.raises(EmbodimentError, match=r"right\.urdf.*not found; looked in"):
+        load_embodiment_yaml(conf / "embodiment" / "tri.yaml")
+
+
+def test_undeclared_movable_joint_is_reported(tmp_path):
+    conf = write_hand(tmp_path)
+    yaml = conf / "embodiment" / "tri.yaml"
+    yaml.write_text(yaml.read_text().replace("joints: [a_j1, a_j2,", "joints: [a_j1,"))
+    with pytest.raises(EmbodimentError, match="movable joint 'a_j2'"):
+        load_embodiment_yaml(yaml)
+
+
+def test_duplicate_registry_names_raise(tmp_path):
+    conf = write_hand(tmp_path, name="shadow")
+    with pytest.raises(ValueError, match="defined twice"):
+        list_embodiments([conf])
