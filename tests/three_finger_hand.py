@@ -19,9 +19,10 @@ def urdf_text(name: str = "tri") -> str:
         for k, (origin, lo, hi) in enumerate([((x, y, z), -0.3, 1.2), ((0.03, 0, 0), 0.0, 1.5)]):
             link = f"{f}{k + 1}"
             links.append(
-                f'<link name="{link}"><inertial><origin xyz="0.015 0 0"/><mass value="0.02"/><inertia ixx="1e-6" '
-                'iyy="2e-6" izz="2e-6" ixy="0" ixz="0" iyz="0"/></inertial><collision><origin xyz="0.015 0 0" '
-                'rpy="0 1.5708 0"/><geometry><capsule radius="0.007" length="0.02"/></geometry></collision></link>'
+                f'<link name="{link}"><inertial><origin xyz="0.015 0 0"/><mass value="0.02"/>'
+                '<inertia ixx="1e-6" iyy="2e-6" izz="2e-6" ixy="0" ixz="0" iyz="0"/></inertial><collision>'
+                '<origin xyz="0.015 0 0" rpy="0 1.5708 0"/><geometry><capsule radius="0.007" length="0.02"/>'
+                "</geometry></collision></link>"
             )
             joints.append(
                 f'<joint name="{f}_j{k + 1}" type="revolute"><parent link="{parent}"/><child link="{link}"/>'
