@@ -7,7 +7,7 @@ import numpy as np
 
 
 def mujoco_points(model: mujoco.MjModel, joint_names, q: np.ndarray, bodies, offsets) -> np.ndarray:
-    """``(B, P, 3)`` positions of ``bodies`` + local ``offsets`` with joints set to ``q`` ``(B, n)`` by name."""
+    """``(B, P, 3)`` positions of ``bodies`` + local ``offsets``, joints set to ``q`` ``(B, n)`` by name."""
     data = mujoco.MjData(model)
     qadr = [model.joint(n).qposadr[0] for n in joint_names]
     bids = [model.body(b).id for b in bodies]

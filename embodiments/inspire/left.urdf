@@ -118,25 +118,7 @@
       </geometry>
     </collision>
   </link>
-  <link name="L_thumb_tip">
-    <inertial>
-      <origin xyz="0 0 0" rpy="0 0 0" />
-      <mass value="0.000989338941" />
-      <inertia ixx="1.63730432e-08" ixy="-6.41817484e-14" ixz="-3.0864571e-12" iyy="1.6372358e-08" iyz="1.27463101e-12" izz="1.63693418e-08" />
-    </inertial>
-    <visual>
-      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
-      <geometry>
-        <box size="0.00996226688 0.00996383587 0.00996690609" />
-      </geometry>
-    </visual>
-    <collision>
-      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
-      <geometry>
-        <box size="0.00996226688 0.00996383587 0.00996690609" />
-      </geometry>
-    </collision>
-  </link>
+  <link name="L_thumb_tip" />
   <link name="L_index_intermediate">
     <inertial>
       <origin xyz="0.00201298929 -0.0186717617 -0.00500919815" rpy="0 0 0" />
@@ -156,25 +138,7 @@
       </geometry>
     </collision>
   </link>
-  <link name="L_index_tip">
-    <inertial>
-      <origin xyz="0 0 0" rpy="0 0 0" />
-      <mass value="0.000989338941" />
-      <inertia ixx="1.63730432e-08" ixy="-6.41817484e-14" ixz="-3.0864571e-12" iyy="1.6372358e-08" iyz="1.27463101e-12" izz="1.63693418e-08" />
-    </inertial>
-    <visual>
-      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
-      <geometry>
-        <box size="0.00996226688 0.00996383587 0.00996690609" />
-      </geometry>
-    </visual>
-    <collision>
-      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
-      <geometry>
-        <box size="0.00996226688 0.00996383587 0.00996690609" />
-      </geometry>
-    </collision>
-  </link>
+  <link name="L_index_tip" />
   <link name="L_middle_proximal">
     <inertial>
       <origin xyz="0.000134525282 -0.0130360216 -0.00599366492" rpy="0 0 0" />
@@ -213,25 +177,7 @@
       </geometry>
     </collision>
   </link>
-  <link name="L_middle_tip">
-    <inertial>
-      <origin xyz="0 0 0" rpy="0 0 0" />
-      <mass value="0.000989338941" />
-      <inertia ixx="1.63730432e-08" ixy="-6.41817484e-14" ixz="-3.0864571e-12" iyy="1.6372358e-08" iyz="1.27463101e-12" izz="1.63693418e-08" />
-    </inertial>
-    <visual>
-      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
-      <geometry>
-        <box size="0.00996226688 0.00996383587 0.00996690609" />
-      </geometry>
-    </visual>
-    <collision>
-      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
-      <geometry>
-        <box size="0.00996226688 0.00996383587 0.00996690609" />
-      </geometry>
-    </collision>
-  </link>
+  <link name="L_middle_tip" />
   <link name="L_ring_proximal">
     <inertial>
       <origin xyz="0.000134525282 -0.0130360216 -0.00599366492" rpy="0 0 0" />
@@ -270,25 +216,7 @@
       </geometry>
     </collision>
   </link>
-  <link name="L_ring_tip">
-    <inertial>
-      <origin xyz="0 0 0" rpy="0 0 0" />
-      <mass value="0.000989338941" />
-      <inertia ixx="1.63730432e-08" ixy="-6.41817484e-14" ixz="-3.0864571e-12" iyy="1.6372358e-08" iyz="1.27463101e-12" izz="1.63693418e-08" />
-    </inertial>
-    <visual>
-      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
-      <geometry>
-        <box size="0.00996226688 0.00996383587 0.00996690609" />
-      </geometry>
-    </visual>
-    <collision>
-      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
-      <geometry>
-        <box size="0.00996226688 0.00996383587 0.00996690609" />
-      </geometry>
-    </collision>
-  </link>
+  <link name="L_ring_tip" />
   <link name="L_pinky_proximal">
     <inertial>
       <origin xyz="0.000134525282 -0.0130360216 -0.00599366492" rpy="0 0 0" />
@@ -327,25 +255,7 @@
       </geometry>
     </collision>
   </link>
-  <link name="L_pinky_tip">
-    <inertial>
-      <origin xyz="0 0 0" rpy="0 0 0" />
-      <mass value="0.000989338941" />
-      <inertia ixx="1.63730432e-08" ixy="-6.41817484e-14" ixz="-3.0864571e-12" iyy="1.6372358e-08" iyz="1.27463101e-12" izz="1.63693418e-08" />
-    </inertial>
-    <visual>
-      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
-      <geometry>
-        <box size="0.00996226688 0.00996383587 0.00996690609" />
-      </geometry>
-    </visual>
-    <collision>
-      <origin xyz="0 0 0" rpy="0.0586956688 0.533354769 -0.315383435" />
-      <geometry>
-        <box size="0.00996226688 0.00996383587 0.00996690609" />
-      </geometry>
-    </collision>
-  </link>
+  <link name="L_pinky_tip" />
   <joint name="L_thumb_proximal_yaw_joint" type="revolute">
     <parent link="L_hand_base_link" />
     <child link="L_thumb_proximal_base" />

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import io
 import re
+import warnings
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -68,7 +69,10 @@ def origin_matrix(xyz, rpy) -> np.ndarray:
 
 def matrix_to_origin(T: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Inverse of :func:`origin_matrix`: ``(xyz, rpy)``."""
-    return T[:3, 3].copy(), Rotation.from_matrix(T[:3, :3]).as_euler("xyz")
+    with warnings.catch_warnings():  # at gimbal lock scipy still returns a valid (non-unique) rpy
+        warnings.simplefilter("ignore", UserWarning)
+        rpy = Rotation.from_matrix(T[:3, :3]).as_euler("xyz")
+    return T[:3, 3].copy(), rpy
 
 
 @dataclass
@@ -271,7 +275,8 @@ def primitive_model_from_urdf(
     links = []
     for lk in urdf.robot.links:
         model = LinkModel(lk.name)
-        pts = None if lk.name in drop_links else link_points(urdf, lk.name)
+        # links without collision geometry (e.g. fingertip frames with marker visuals) stay geometry-free
+        pts = None if lk.name in drop_links or not lk.collisions else link_points(urdf, lk.name)
         if pts is not None:
             model.primitives.append(fit_primitive(pts))
             vendor_mass = lk.inertial.mass if (lk.inertial is not None and keep_vendor_mass) else None

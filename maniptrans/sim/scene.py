@@ -103,6 +103,8 @@ def _add_hand(spec: mujoco.MjSpec, hand: Hand, side: str, emb: Embodiment, sim: 
     for b in [body, *body.find_all(mujoco.mjtObj.mjOBJ_BODY)]:
         b.gravcomp = 0.0 if sim.hand_gravity else 1.0
     for g in body.find_all(mujoco.mjtObj.mjOBJ_GEOM):
+        if g.contype == 0 and g.conaffinity == 0:  # a visual geom (vendor URDFs with meshes): leave it
+            continue
         g.contype, g.conaffinity = bit, affinity
         g.friction = [sim.friction.hand, g.friction[1], g.friction[2]]
         g.group = 2  # rendered by default (groups 0-2)
