@@ -3,7 +3,7 @@
 defaults:
   - maniptrans_schema
   - embodiment: inspire
-  - stage: info
+  - stage: view
   - sim: cpu
   - _self_
 

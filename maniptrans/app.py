@@ -64,6 +64,7 @@ def view_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     from maniptrans.sim.scene import build_scene
 
     emb = load_embodiment_from_cfg(cfg)
+    print(f"{emb.name}: " + ", ".join(f"{s} {emb.hand(s).num_joints} joints" for s in cfg.stage.sides))
     objects, poses = [], []
     for i, oc in enumerate(cfg.stage.objects):
         mesh = make_mesh(oc.mesh, oc.size) if oc.mesh in ("box", "cylinder", "sphere") else load_mesh(oc.mesh)
