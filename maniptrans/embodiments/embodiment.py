@@ -180,6 +180,16 @@ class Hand:
         count = torch.bincount(kp, minlength=len(KEYPOINT_NAMES)).to(pts)
         return out / count[None, :, None]  # 0/0 -> NaN for unmapped keypoints
 
+    def keypoints_at_wrist(self, q, wrist_pos, wrist_quat) -> torch.Tensor:
+        """Robot keypoints ``(B, 21, 3)`` with the root placed by the human wrist pose (see ``wrist_alignment``).
+
+        Args:
+            q: ``(B, n_joints)`` joint positions.
+            wrist_pos: ``(B, 3)`` human wrist position (m).
+            wrist_quat: ``(B, 4)`` human wrist orientation (wxyz, MANO wrist frame).
+        """
+        return self.keypoints(q, *self.root_pose_from_wrist(wrist_pos, wrist_quat))
+
     def fingertips(self, q, root_pos=None, root_quat=None) -> torch.Tensor:
         """Fingertip positions ``(B, 5, 3)`` (thumb, index, middle, ring, pinky), metres."""
         links, offs = self.fingertip_points

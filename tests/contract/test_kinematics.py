@@ -48,8 +48,7 @@ def test_wrist_alignment_puts_hand_in_mano_frame(name, side):
     of the human wrist frame, index on the +z side of the pinky, palm facing -y."""
     hand = load_embodiment(name).hand(side)
     q = hand.default_pose()[None]
-    pos, quat = hand.root_pose_from_wrist(torch.zeros(1, 3), torch.tensor([[1.0, 0, 0, 0]]))
-    kp = hand.keypoints(q, pos, quat)[0]
+    kp = hand.keypoints_at_wrist(q, torch.zeros(1, 3), torch.tensor([[1.0, 0, 0, 0]]))[0]
     fingers = torch.nn.functional.normalize(kp[12] - kp[0], dim=0)
     across = torch.nn.functional.normalize(kp[5] - kp[17], dim=0)
     sign = -1.0 if side == "right" else 1.0

@@ -1,0 +1,59 @@
+import mujoco
+import numpy as np
+import pytest
+import trimesh
+
+from maniptrans.data.objects import RigidObject, convex_parts, make_mesh
+from maniptrans.embodiments import load_embodiment
+from maniptrans.sim.scene import build_scene
+
+
+@pytest.fixture()
+def cache(tmp_path, monkeypatch):
+    monkeypatch.setenv("MANIPTRANS_CACHE", str(tmp_path / "cache"))
+    return tmp_path / "cache"
+
+
+def test_nonconvex_object_is_decomposed_and_cached(cache):
+    torus = trimesh.creation.torus(0.05, 0.015, major_sections=24, minor_sections=12)
+    hulls = convex_parts(torus, max_hulls=8, threshold=0.1)
+    assert 2 <= len(hulls) <= 8 and all(h.is_convex for h in hulls)
+    assert len(list((cache / "coacd").glob("*.npz"))) == 1
+    again = convex_parts(torus, max_hulls=8, threshold=0.1)
+    assert all(np.allclose(a.vertices, b.vertices) for a, b in zip(hulls, again, strict=True))
+
+
+def test_single_left_hand_scene_with_two_objects(cache):
+    emb = load_embodiment("mano")
+    objs = [
+        RigidObject.from_mesh("cube", make_mesh("box", [0.04, 0.04, 0.04])),
+        RigidObject.from_mesh("can", make_mesh("cylinder", [0.03, 0.1])),
+    ]
+    poses = [((0.1, 0.1, 0.021), (1, 0, 0, 0)), ((-0.1, 0.1, 0.051), (1, 0, 0, 0))]
+    scene = build_scene(emb, ("left",), objs, object_poses=poses)
+    assert list(scene.hands) == ["left"] and set(scene.objects) == {"cube", "can"}
+    m = scene.model
+    # density 200 kg/m^3: a 4 cm cube weighs 12.8 g
+    assert np.isclose(m.body_subtreemass[m.body("cube").id], 200 * 0.04**3, rtol=1e-3)
+    d = mujoco.MjData(m)
+    for _ in range(100):
+        mujoco.mj_step(m, d)
+    assert np.allclose(d.qpos[scene.objects["can"].qpos][:3], poses[1][0], atol=2e-3)
+
+
+def test_wrist_motors_push_in_the_world_frame():
+    """A +x force command accelerates the hand along world +x whatever the hand's orientation."""
+    scene = build_scene(load_embodiment("inspire"), ("right",))
+    m, h = scene.model, scene.hands["right"]
+    d = mujoco.MjData(m)
+    d.ctrl[h.wrist_actuators[0]] = 1.0
+    for _ in range(10):
+        mujoco.mj_step(m, d)
+    v = d.qvel[h.dof_root][:3]
+    assert v[0] > 0.05 and abs(v[1]) < 0.1 * v[0] and abs(v[2]) < 0.1 * v[0]
+
+
+def test_too_many_objects_rejected():
+    box = RigidObject.from_mesh("b", make_mesh("box", [0.05, 0.05, 0.05]))
+    with pytest.raises(ValueError, match="at most two objects"):
+        build_scene(load_embodiment("mano"), ("right",), [box, box, box])
