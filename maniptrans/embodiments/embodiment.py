@@ -187,6 +187,7 @@ class Hand:
             q: ``(B, n_joints)`` joint positions.
             wrist_pos: ``(B, 3)`` human wrist position (m).
             wrist_quat: ``(B, 4)`` human wrist orientation (wxyz, MANO wrist frame).
+
         """
         return self.keypoints(q, *self.root_pose_from_wrist(wrist_pos, wrist_quat))
 
