@@ -181,7 +181,7 @@ class Hand:
         return out / count[None, :, None]  # 0/0 -> NaN for unmapped keypoints
 
     def keypoints_at_wrist(self, q, wrist_pos, wrist_quat) -> torch.Tensor:
-        """Robot keypoints ``(B, 21, 3)`` with the root placed by the human wrist pose (see ``wrist_alignment``).
+        """Robot keypoints ``(B, 21, 3)`` with the root placed by a human wrist pose (``wrist_alignment``).
 
         Args:
             q: ``(B, n_joints)`` joint positions.
