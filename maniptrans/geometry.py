@@ -83,3 +83,46 @@ def quat_mul(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
         ],
         dim=-1,
     )
+
+
+def quat_conj(q: torch.Tensor) -> torch.Tensor:
+    """Conjugate (the inverse of a unit quaternion), ``(..., 4)`` wxyz."""
+    return q * torch.tensor([1.0, -1.0, -1.0, -1.0], dtype=q.dtype, device=q.device)
+
+
+def quat_apply(q: torch.Tensor, v: torch.Tensor) -> torch.Tensor:
+    """Rotate vectors ``v`` ``(..., 3)`` by unit quaternions ``q`` ``(..., 4)`` (broadcasting)."""
+    w, xyz = q[..., :1], q[..., 1:]
+    t = 2.0 * torch.linalg.cross(xyz.expand_as(v), v)
+    return v + w * t + torch.linalg.cross(xyz.expand_as(v), t)
+
+
+def quat_to_rotvec(q: torch.Tensor) -> torch.Tensor:
+    """Rotation vectors ``(..., 3)`` (axis * angle, angle in [0, pi]) of unit quaternions ``(..., 4)``."""
+    q = torch.where(q[..., :1] < 0, -q, q)
+    xyz = q[..., 1:]
+    s = xyz.norm(dim=-1, keepdim=True)
+    angle = 2.0 * torch.atan2(s, q[..., :1])
+    scale = torch.where(s > 1e-8, angle / s.clamp_min(1e-12), 2.0 / q[..., :1].clamp_min(1e-12))
+    return xyz * scale
+
+
+def rotvec_to_quat(r: torch.Tensor) -> torch.Tensor:
+    """Unit quaternions ``(..., 4)`` wxyz from rotation vectors ``(..., 3)``."""
+    angle = r.norm(dim=-1, keepdim=True)
+    half = angle / 2.0
+    scale = torch.where(angle > 1e-8, torch.sin(half) / angle.clamp_min(1e-12), 0.5 - angle**2 / 48.0)
+    return torch.cat([torch.cos(half), r * scale], dim=-1)
+
+
+def quat_angle(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+    """Geodesic angle (rad) between unit quaternions ``a`` and ``b`` ``(..., 4)``."""
+    dot = (a * b).sum(-1).abs().clamp(max=1.0)
+    return 2.0 * torch.acos(dot)
+
+
+def quat_slerp(a: torch.Tensor, b: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
+    """Spherical interpolation between unit quaternions ``a``, ``b`` ``(..., 4)`` at ``t`` ``(...)`` in [0, 1]."""
+    b = torch.where(((a * b).sum(-1, keepdim=True)) < 0, -b, b)
+    rel = quat_to_rotvec(quat_mul(quat_conj(a), b))
+    return quat_mul(a, rotvec_to_quat(rel * t[..., None]))

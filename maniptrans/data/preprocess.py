@@ -1,0 +1,300 @@
+"""Preprocessing: velocities, resampling, mirroring, the ManipTrans wrist shift, cropping, noise, distances.
+
+Every function takes and returns :class:`~maniptrans.data.schema.Sequence` (or builds its parts), so they
+compose; :func:`preprocess` applies the configured chain.
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+
+from maniptrans.data.schema import HandTrajectory, ObjectTrajectory, Sequence, make_sequence
+from maniptrans.geometry import (
+    matrix_to_quat,
+    quat_conj,
+    quat_mul,
+    quat_slerp,
+    quat_to_matrix,
+    quat_to_rotvec,
+)
+
+MIRROR = torch.diag(
+    torch.tensor([-1.0, 1.0, 1.0])
+)  # world reflection used for left/right mirroring (x -> -x)
+TIPS = [4, 8, 12, 16, 20]
+MIDDLE_PROXIMAL = 9
+
+
+def smooth(x: torch.Tensor, window: int) -> torch.Tensor:
+    """Centred moving average over frames (dim 0) with edge padding; ``window`` <= 1 returns ``x``."""
+    if window <= 1 or x.shape[0] < 3:
+        return x
+    w = min(window | 1, (x.shape[0] // 2) * 2 - 1)
+    flat = x.reshape(x.shape[0], -1).T[:, None]  # (C, 1, T)
+    padded = torch.nn.functional.pad(flat, (w // 2, w // 2), mode="replicate")
+    kernel = torch.full((1, 1, w), 1.0 / w, dtype=x.dtype)
+    return torch.nn.functional.conv1d(padded, kernel)[:, 0].T.reshape(x.shape)
+
+
+def linear_velocity(x: torch.Tensor, fps: float, window: int = 3) -> torch.Tensor:
+    """Velocities ``(T, ...)`` of positions ``x`` ``(T, ...)`` (central differences, ends one-sided), smoothed."""
+    if x.shape[0] < 2:
+        return torch.zeros_like(x)
+    v = torch.gradient(x, spacing=1.0 / fps, dim=0)[0]
+    return smooth(v, window)
+
+
+def angular_velocity(q: torch.Tensor, fps: float, window: int = 3) -> torch.Tensor:
+    """World-frame angular velocities ``(T, 3)`` (rad/s) of orientations ``q`` ``(T, 4)`` from relative rotations.
+
+    ``w_t`` is the rotation vector of ``q_{t+1} q_{t-1}^-1`` over the two frames' time (one-sided at the ends).
+    """
+    T = q.shape[0]
+    if T < 2:
+        return torch.zeros(T, 3, dtype=q.dtype)
+    nxt = torch.cat([q[1:], q[-1:]])
+    prv = torch.cat([q[:1], q[:-1]])
+    steps = torch.full((T, 1), 2.0, dtype=q.dtype)
+    steps[0] = steps[-1] = 1.0
+    w = quat_to_rotvec(quat_mul(nxt, quat_conj(prv))) * fps / steps
+    return smooth(w, window)
+
+
+def continuous_quats(q: torch.Tensor) -> torch.Tensor:
+    """Flip signs so consecutive quaternions ``(T, 4)`` lie in the same hemisphere."""
+    q = q.clone()
+    for t in range(1, q.shape[0]):
+        if (q[t] * q[t - 1]).sum() < 0:
+            q[t] = -q[t]
+    return q
+
+
+def make_hand(
+    joints: torch.Tensor,
+    wrist_quat: torch.Tensor,
+    fps: float,
+    side: str,
+    window: int = 3,
+    wrist_pos: torch.Tensor | None = None,
+) -> HandTrajectory:
+    """Build a :class:`HandTrajectory` from keypoints and wrist orientation, with velocities.
+
+    Args:
+        joints: ``(T, 21, 3)`` keypoints (m).
+        wrist_quat: ``(T, 4)`` wrist orientation (wxyz).
+        fps: frames per second.
+        side: ``"right"`` or ``"left"``.
+        window: smoothing window (frames) for the velocities.
+        wrist_pos: ``(T, 3)``; defaults to keypoint 0.
+    """
+    joints = joints.float()
+    wrist_quat = continuous_quats(wrist_quat.float())
+    wrist_pos = joints[:, 0].clone() if wrist_pos is None else wrist_pos.float()
+    T = joints.shape[0]
+    return HandTrajectory(
+        wrist_pos=wrist_pos,
+        wrist_quat=wrist_quat,
+        wrist_lin_vel=linear_velocity(wrist_pos, fps, window),
+        wrist_ang_vel=angular_velocity(wrist_quat, fps, window),
+        joints=joints,
+        joints_vel=linear_velocity(joints, fps, window),
+        tip_object_dist=torch.full((T, 5), math.inf),
+        side=side,
+        batch_size=[T],
+    )
+
+
+def make_object(
+    pos: torch.Tensor,
+    quat: torch.Tensor,
+    fps: float,
+    mesh_path: str = "",
+    name: str = "object",
+    mass: float = float("nan"),
+    articulation: torch.Tensor | None = None,
+    window: int = 3,
+) -> ObjectTrajectory:
+    """Build an :class:`ObjectTrajectory` from poses ``(T, 3)``/``(T, 4)`` (and an optional ``(T,)`` angle)."""
+    pos, quat = pos.float(), continuous_quats(quat.float())
+    art = None if articulation is None else articulation.float()
+    return ObjectTrajectory(
+        pos=pos,
+        quat=quat,
+        lin_vel=linear_velocity(pos, fps, window),
+        ang_vel=angular_velocity(quat, fps, window),
+        articulation=art,
+        articulation_vel=None if art is None else linear_velocity(art, fps, window),
+        mesh_path=mesh_path,
+        mass=float(mass),
+        name=name,
+        batch_size=[pos.shape[0]],
+    )
+
+
+def wrist_frame_from_keypoints(joints: torch.Tensor, side: str = "right") -> torch.Tensor:
+    """Estimate the wrist orientation ``(T, 4)`` from palm keypoints ``(T, 21, 3)`` (MANO wrist frame).
+
+    MANO's right wrist frame has the fingers along -x, the palm facing -y and the index side at +z; for the left
+    hand (the mirror image) the fingers run along +x. The frame is built from the wrist -> middle-MCP direction
+    and the index-MCP -> pinky-MCP direction, orthonormalised.
+    """
+    wrist, middle = joints[:, 0], joints[:, MIDDLE_PROXIMAL]
+    across = joints[:, 5] - joints[:, 17]  # pinky -> index MCP: MANO +z
+    fingers = torch.nn.functional.normalize(middle - wrist, dim=-1)
+    x = -fingers if side == "right" else fingers
+    z = torch.nn.functional.normalize(across - (across * x).sum(-1, keepdim=True) * x, dim=-1)
+    y = torch.linalg.cross(z, x)
+    return matrix_to_quat(torch.stack([x, y, z], dim=-1))
+
+
+def wrist_shift(joints: torch.Tensor, amount: float = 0.25) -> torch.Tensor:
+    """The ManipTrans wrist keypoint: ``J0 - amount * (middle_proximal - J0)`` (``(T, 21, 3)`` -> same)."""
+    out = joints.clone()
+    out[:, 0] = joints[:, 0] - amount * (joints[:, MIDDLE_PROXIMAL] - joints[:, 0])
+    return out
+
+
+def apply_wrist_shift(seq: Sequence, amount: float = 0.25) -> Sequence:
+    """Shift every hand's wrist keypoint (and wrist position) as ManipTrans does; velocities follow."""
+    hands = {}
+    for side in seq.sides:
+        h = seq.hands[side]
+        joints = wrist_shift(h.joints, amount)
+        new = make_hand(joints, h.wrist_quat, seq.fps, side, wrist_pos=joints[:, 0])
+        new.tip_object_dist = h.tip_object_dist
+        hands[side] = new
+    return _replace_hands(seq, hands)
+
+
+def _replace_hands(seq: Sequence, hands: dict[str, HandTrajectory]) -> Sequence:
+    return make_sequence(
+        hands,
+        {k: seq.objects[k] for k in seq.object_names},
+        name=seq.name,
+        fps=seq.fps,
+        source=seq.source,
+        description=seq.description,
+    )
+
+
+def resample(seq: Sequence, fps: float = 60.0, window: int = 3) -> Sequence:
+    """Resample to ``fps``: positions linearly, rotations by slerp; velocities recomputed.
+
+    The new frames cover ``[0, (T - 1) / fps_in]`` at the new rate. Articulation angles interpolate linearly.
+    """
+    if math.isclose(seq.fps, fps):
+        return seq
+    T = seq.num_frames
+    t_new = torch.arange(0.0, (T - 1) / seq.fps + 1e-9, 1.0 / fps, dtype=torch.float64) * seq.fps
+    lo = t_new.floor().long().clamp(max=T - 2) if T > 1 else torch.zeros_like(t_new, dtype=torch.long)
+    hi = (lo + 1).clamp(max=T - 1)
+    a = (t_new - lo).float().clamp(0, 1)
+
+    def lerp(x: torch.Tensor) -> torch.Tensor:
+        w = a.reshape(-1, *([1] * (x.dim() - 1)))
+        return x[lo] * (1 - w) + x[hi] * w
+
+    def slerp(q: torch.Tensor) -> torch.Tensor:
+        return quat_slerp(q[lo], q[hi], a)
+
+    hands = {}
+    for side in seq.sides:
+        h = seq.hands[side]
+        new = make_hand(lerp(h.joints), slerp(h.wrist_quat), fps, side, window, wrist_pos=lerp(h.wrist_pos))
+        new.tip_object_dist = lerp(h.tip_object_dist)
+        hands[side] = new
+    objects = {}
+    for name in seq.object_names:
+        o = seq.objects[name]
+        objects[name] = make_object(
+            lerp(o.pos),
+            slerp(o.quat),
+            fps,
+            o.mesh_path,
+            o.name,
+            o.mass,
+            None if o.articulation is None else lerp(o.articulation),
+            window,
+        )
+    return make_sequence(
+        hands, objects, name=seq.name, fps=fps, source=seq.source, description=seq.description
+    )
+
+
+def mirror(seq: Sequence) -> Sequence:
+    """Mirror the whole scene in the world plane x = 0: right hands become left hands and vice versa.
+
+    Positions reflect (``M p``), orientations conjugate (``M R M``, which maps MANO's right wrist frame onto its
+    mirrored left frame), velocities follow. Object meshes are NOT mirrored: mirrored data with a chiral object
+    describe a mirrored object (same file, flagged in ``description``). Mirroring twice is the identity.
+    """
+    M = MIRROR
+
+    def refl_pos(x):
+        return x * torch.tensor([-1.0, 1.0, 1.0])
+
+    def refl_quat(q):
+        return matrix_to_quat(M @ quat_to_matrix(q) @ M)
+
+    def refl_ang(w):  # angular velocity is a pseudo-vector: M w det(M) = -M w
+        return -refl_pos(w)
+
+    hands = {}
+    for side in seq.sides:
+        h = seq.hands[side]
+        other = "left" if side == "right" else "right"
+        hands[other] = HandTrajectory(
+            wrist_pos=refl_pos(h.wrist_pos),
+            wrist_quat=continuous_quats(refl_quat(h.wrist_quat)),
+            wrist_lin_vel=refl_pos(h.wrist_lin_vel),
+            wrist_ang_vel=refl_ang(h.wrist_ang_vel),
+            joints=refl_pos(h.joints),
+            joints_vel=refl_pos(h.joints_vel),
+            tip_object_dist=h.tip_object_dist.clone(),
+            side=other,
+            batch_size=h.batch_size,
+        )
+    objects = {}
+    for name in seq.object_names:
+        o = seq.objects[name]
+        objects[name] = ObjectTrajectory(
+            pos=refl_pos(o.pos),
+            quat=continuous_quats(refl_quat(o.quat)),
+            lin_vel=refl_pos(o.lin_vel),
+            ang_vel=refl_ang(o.ang_vel),
+            articulation=o.articulation,
+            articulation_vel=o.articulation_vel,
+            mesh_path=o.mesh_path,
+            mass=o.mass,
+            name=o.name,
+            batch_size=o.batch_size,
+        )
+    tag = " [mirrored]"
+    desc = seq.description[: -len(tag)] if seq.description.endswith(tag) else seq.description + tag
+    return make_sequence(hands, objects, name=seq.name, fps=seq.fps, source=seq.source, description=desc)
+
+
+def crop(seq: Sequence, start: int = 0, stop: int | None = None) -> Sequence:
+    """Frames ``[start, stop)``."""
+    return seq[start:stop]
+
+
+def long_enough(seq: Sequence, min_frames: int) -> bool:
+    """Length filter: at least ``min_frames`` frames."""
+    return seq.num_frames >= min_frames
+
+
+def add_keypoint_noise(seq: Sequence, sigma: float, generator: torch.Generator | None = None) -> Sequence:
+    """Gaussian noise ``N(0, sigma^2)`` (m) on every hand keypoint (the robustness study); velocities recomputed."""
+    if sigma <= 0:
+        return seq
+    hands = {}
+    for side in seq.sides:
+        h = seq.hands[side]
+        noisy = h.joints + sigma * torch.randn(h.joints.shape, generator=generator)
+        new = make_hand(noisy, h.wrist_quat, seq.fps, side, wrist_pos=noisy[:, 0])
+        new.tip_object_dist = h.tip_object_dist
+        hands[side] = new
+    return _replace_hands(seq, hands)
