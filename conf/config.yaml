@@ -5,6 +5,7 @@ defaults:
   - embodiment: inspire
   - stage: view
   - sim: cpu
+  - data: npz
   - _self_
 
 seed: 0

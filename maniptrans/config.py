@@ -181,6 +181,101 @@ class SimConfig:
     wrist: WristConfig = field(default_factory=WristConfig)
 
 
+# --------------------------------------------------------------------------------------------- data
+@dataclass
+class PreprocessConfig:
+    """The preprocessing chain applied to every loaded sequence, in this order."""
+
+    fps: float = 60.0  # resample to this rate (slerp for rotations)
+    velocity_window: int = 3  # frames of the centred moving average on finite-difference velocities
+    wrist_shift: bool = True  # ManipTrans wrist keypoint: J0 - 0.25 (middle_proximal - J0)
+    start_frame: int = 0  # crop: first frame kept (after resampling)
+    max_frames: int | None = None  # crop: at most this many frames
+    min_frames: int = 30  # drop sequences shorter than this (after cropping)
+    mirror: bool = False  # also emit the mirrored sequence (right <-> left)
+    keypoint_noise: float = 0.0  # sigma (m) of Gaussian noise on hand keypoints (robustness study)
+    noise_seed: int = 0
+    tip_distances: bool = True  # fingertip-to-object-surface distances per frame (needs the object meshes)
+
+
+@dataclass
+class DataConfig:
+    """Fields every data source has (``conf/data/<name>.yaml``)."""
+
+    name: str = MISSING  # loader name: npz, keypoints, oakink2, grab, arctic, synthetic
+    path: str | None = None  # file or folder of the source
+    sequences: list[str] = field(default_factory=list)  # names or glob patterns within ``path``; empty = all
+    preprocess: PreprocessConfig = field(default_factory=PreprocessConfig)
+
+
+@dataclass
+class NpzDataConfig(DataConfig):
+    """Sequences in the project's own ``.npz`` format (a file or a folder of them)."""
+
+    name: str = "npz"
+
+
+@dataclass
+class KeypointsDataConfig(DataConfig):
+    """21-keypoint hand tracks from ``.npy``/``.pkl``/``.npz`` files (no objects)."""
+
+    name: str = "keypoints"
+    order: str = "openpose"  # openpose | mediapipe (same order) | mano (16 MANO joints + 5 tips)
+    fps: float = 30.0  # native rate (the files carry none)
+    side: str = "right"
+    scale: float = 1.0  # multiply coordinates to get metres
+    key: str | None = None  # array key inside .npz/.pkl dicts (default: the only array, or 'joints')
+    wrist_height: float = 0.15  # place tracks without global motion this high above the table (m)
+
+
+@dataclass
+class MANODataConfig(DataConfig):
+    """Datasets that store MANO / SMPL-X parameters; the licensed model files are the user's."""
+
+    mano_model_dir: str | None = None  # folder with MANO_RIGHT.pkl / MANO_LEFT.pkl (original or cleaned)
+    smplx_model_dir: str | None = None  # folder with SMPLX_NEUTRAL.npz etc. (OakInk-V2 SMPL-X route)
+    object_mesh_dir: str | None = None  # where object meshes live, when not inside ``path``
+
+
+@dataclass
+class OakInk2DataConfig(MANODataConfig):
+    """OakInk-V2 (``anno_preview/*.pkl``, ``object_preview``, ``program``), 120 Hz."""
+
+    name: str = "oakink2"
+    use_smplx: bool = False  # SMPL-X hands (as ManipTrans) instead of the MANO fits
+
+
+@dataclass
+class GrabDataConfig(MANODataConfig):
+    """GRAB (``grab/s<k>/<object>_<intent>_<n>.npz``), 120 Hz."""
+
+    name: str = "grab"
+
+
+@dataclass
+class ArcticDataConfig(MANODataConfig):
+    """ARCTIC (``raw_seqs/s<k>/<obj>_<action>.{mano,object}.npy``), articulated objects."""
+
+    name: str = "arctic"
+    fps: float = 30.0
+
+
+@dataclass
+class SyntheticDataConfig(DataConfig):
+    """Deterministic synthetic data from a seed (``maniptrans.data.synthetic``)."""
+
+    name: str = "synthetic"
+    kind: str = "hand_object"  # hand_only | hand_object
+    num_sequences: int = 4
+    seconds: float = 2.0
+    seed: int = 0
+    sides: list[str] = field(default_factory=lambda: ["right"])  # hand_only: which sides
+    # hand_object task mix: single (one hand, one object), bimanual_lift (two hands, one large object),
+    # bimanual_two (two hands, one object each), handover
+    tasks: list[str] = field(default_factory=lambda: ["single"])
+    shapes: list[str] = field(default_factory=lambda: ["box", "cylinder", "sphere"])
+
+
 # --------------------------------------------------------------------------------------------- stages
 @dataclass
 class StageConfig:
@@ -223,13 +318,32 @@ class ViewStageConfig(StageConfig):
 
 
 @dataclass
+class DataStageConfig(StageConfig):
+    """``stage=data``: load, preprocess and write sequences as ``.npz``, print a summary table."""
+
+    name: str = "data"
+    output_dir: str = "sequences"  # relative to the run directory, or absolute
+
+
+@dataclass
 class AppConfig:
     """The top-level config (``conf/config.yaml``)."""
 
     embodiment: EmbodimentConfig = MISSING
     sim: SimConfig = MISSING
+    data: Any = MISSING
     stage: Any = MISSING
     seed: int = 0
+
+
+DATA_SCHEMAS = {
+    "npz": NpzDataConfig,
+    "keypoints": KeypointsDataConfig,
+    "oakink2": OakInk2DataConfig,
+    "grab": GrabDataConfig,
+    "arctic": ArcticDataConfig,
+    "synthetic": SyntheticDataConfig,
+}
 
 
 def register_configs() -> None:
@@ -240,5 +354,8 @@ def register_configs() -> None:
     cs.store(group="sim", name="sim_schema", node=SimConfig)
     cs.store(group="stage", name="info_schema", node=InfoStageConfig)
     cs.store(group="stage", name="view_schema", node=ViewStageConfig)
+    cs.store(group="stage", name="data_schema", node=DataStageConfig)
+    for name, node in DATA_SCHEMAS.items():
+        cs.store(group="data", name=f"{name}_schema", node=node)
     if not OmegaConf.has_resolver("maniptrans_root"):
         OmegaConf.register_new_resolver("maniptrans_root", lambda: str(project_root()))

@@ -40,9 +40,7 @@ VENDOR = {
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument(
-        "--reference", default=str(ROOT.parent / "shared"), help="reference folder (assets/, data/)"
-    )
+    ap.add_argument("--reference", default=str(ROOT.parent / "shared"), help="reference folder (assets/, data/)")
     ap.add_argument("--hands", nargs="*", default=["inspire", "shadow", "allegro", "mano"])
     args = ap.parse_args()
     ref = Path(args.reference)
@@ -51,9 +49,7 @@ def main() -> None:
         out.mkdir(parents=True, exist_ok=True)
         if hand == "mano":
             data = json.loads((ref / "data/human/mano_reference/mano_reference_joints.json").read_text())
-            right = build_mano_model(
-                data["right"]["template_joints16_flat"], data["right"]["tips5_flat_artigrasp"]
-            )
+            right = build_mano_model(data["right"]["template_joints16_flat"], data["right"]["tips5_flat_artigrasp"])
             models = {"right": right, "left": mirror_model(right, axis="x")}
             src = "articulated MANO from the mean-shape template skeleton (betas = 0); left = mirror in x"
         else:

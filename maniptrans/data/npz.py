@@ -93,9 +93,7 @@ def load_sequence(path: str | Path, resolve_paths: bool = True) -> Sequence:
     if str(get("format")) != FORMAT:
         raise SequenceFormatError(f"{path}: key 'format' is {str(data['format'])!r}, expected {FORMAT!r}")
     if int(get("format_version")) > VERSION:
-        raise SequenceFormatError(
-            f"{path}: format_version {int(data['format_version'])} is newer than {VERSION}"
-        )
+        raise SequenceFormatError(f"{path}: format_version {int(data['format_version'])} is newer than {VERSION}")
     fps = float(get("fps"))
     sides = [str(s) for s in get("hands")]
     T = None
@@ -105,9 +103,7 @@ def load_sequence(path: str | Path, resolve_paths: bool = True) -> Sequence:
         arr = get(key)
         if arr.ndim != 1 + len(tail) or tuple(arr.shape[1:]) != tail or (T is not None and arr.shape[0] != T):
             want = ("T" if T is None else str(T),) + tuple(map(str, tail))
-            raise SequenceFormatError(
-                f"{path}: key '{key}' has shape {arr.shape}, expected ({', '.join(want)})"
-            )
+            raise SequenceFormatError(f"{path}: key '{key}' has shape {arr.shape}, expected ({', '.join(want)})")
         if not allow_nonfinite and not np.isfinite(arr).all():
             raise SequenceFormatError(f"{path}: key '{key}' contains NaN or inf")
         if allow_nonfinite and np.isnan(arr).any():
@@ -119,9 +115,7 @@ def load_sequence(path: str | Path, resolve_paths: bool = True) -> Sequence:
     for side in sides:
         if side not in ("right", "left"):
             raise SequenceFormatError(f"{path}: key 'hands' lists {side!r}, expected 'right' or 'left'")
-        fields = {
-            f: tensor(f"hands.{side}.{f}", shape, f == "tip_object_dist") for f, shape in HAND_FIELDS.items()
-        }
+        fields = {f: tensor(f"hands.{side}.{f}", shape, f == "tip_object_dist") for f, shape in HAND_FIELDS.items()}
         hands[side] = HandTrajectory(**fields, side=side, batch_size=[T])
     objects = {}
     for name in (str(n) for n in get("objects")):

@@ -41,6 +41,30 @@ def make_mesh(kind: str, size) -> trimesh.Trimesh:
     raise ValueError(f"unknown primitive {kind!r}; expected box, cylinder or sphere")
 
 
+PRIMITIVE_PREFIX = "primitive:"
+
+
+def primitive_uri(kind: str, size) -> str:
+    """A mesh reference for a primitive, e.g. ``primitive:box:0.06,0.06,0.1`` (see :func:`object_mesh`)."""
+    return f"{PRIMITIVE_PREFIX}{kind}:" + ",".join(f"{float(s):.6g}" for s in size)
+
+
+def object_mesh(mesh_path: str | Path) -> trimesh.Trimesh:
+    """The mesh an :class:`~maniptrans.data.schema.ObjectTrajectory` refers to: a file, or a primitive URI.
+
+    Raises:
+        ValueError: a malformed primitive URI or a file that is not a mesh (the message names it).
+    """
+    ref = str(mesh_path)
+    if ref.startswith(PRIMITIVE_PREFIX):
+        try:
+            kind, sizes = ref[len(PRIMITIVE_PREFIX) :].split(":")
+            return make_mesh(kind, [float(v) for v in sizes.split(",")])
+        except ValueError as e:
+            raise ValueError(f"bad primitive mesh reference {ref!r}: {e}; expected e.g. 'primitive:box:0.06,0.06,0.1'")
+    return load_mesh(ref)
+
+
 def load_mesh(path: str | Path) -> trimesh.Trimesh:
     """Load a triangle mesh file (any format trimesh reads).
 
@@ -58,9 +82,7 @@ def load_mesh(path: str | Path) -> trimesh.Trimesh:
     return mesh
 
 
-def convex_parts(
-    mesh: trimesh.Trimesh, max_hulls: int = 32, threshold: float = 0.07
-) -> list[trimesh.Trimesh]:
+def convex_parts(mesh: trimesh.Trimesh, max_hulls: int = 32, threshold: float = 0.07) -> list[trimesh.Trimesh]:
     """Convex decomposition for collision: the mesh itself when convex, else CoACD (cached by mesh hash).
 
     A CoACD failure falls back to the single convex hull, with a warning.
@@ -76,9 +98,7 @@ def convex_parts(
     """
     if mesh.is_convex:
         return [mesh]
-    key = hashlib.sha1(
-        mesh.vertices.tobytes() + mesh.faces.tobytes() + f"{max_hulls}-{threshold}".encode()
-    ).hexdigest()
+    key = hashlib.sha1(mesh.vertices.tobytes() + mesh.faces.tobytes() + f"{max_hulls}-{threshold}".encode()).hexdigest()
     cached = cache_dir() / "coacd" / f"{key}.npz"
     if cached.exists():
         data = np.load(cached)
@@ -86,9 +106,7 @@ def convex_parts(
     try:
         import coacd
 
-        parts = coacd.run_coacd(
-            coacd.Mesh(mesh.vertices, mesh.faces), threshold=threshold, max_convex_hull=max_hulls
-        )
+        parts = coacd.run_coacd(coacd.Mesh(mesh.vertices, mesh.faces), threshold=threshold, max_convex_hull=max_hulls)
         hulls = [trimesh.Trimesh(v, f) for v, f in parts]
     except Exception as e:  # CoACD can fail on degenerate input
         warnings.warn(f"CoACD failed ({e}); using the single convex hull", stacklevel=2)

@@ -20,9 +20,7 @@ from maniptrans.geometry import (
     quat_to_rotvec,
 )
 
-MIRROR = torch.diag(
-    torch.tensor([-1.0, 1.0, 1.0])
-)  # world reflection used for left/right mirroring (x -> -x)
+MIRROR = torch.diag(torch.tensor([-1.0, 1.0, 1.0]))  # world reflection used for left/right mirroring (x -> -x)
 TIPS = [4, 8, 12, 16, 20]
 MIDDLE_PROXIMAL = 9
 
@@ -218,9 +216,7 @@ def resample(seq: Sequence, fps: float = 60.0, window: int = 3) -> Sequence:
             None if o.articulation is None else lerp(o.articulation),
             window,
         )
-    return make_sequence(
-        hands, objects, name=seq.name, fps=fps, source=seq.source, description=seq.description
-    )
+    return make_sequence(hands, objects, name=seq.name, fps=fps, source=seq.source, description=seq.description)
 
 
 def mirror(seq: Sequence) -> Sequence:

@@ -267,9 +267,7 @@ class Embodiment:
         if missing_kp:
             problems.append(f"key 'keypoints': missing entries {missing_kp} (list [] for no robot body)")
         for k in unknown_kp:
-            problems.append(
-                f"key 'keypoints.{k}': not a keypoint name; expected one of {list(KEYPOINT_NAMES)}"
-            )
+            problems.append(f"key 'keypoints.{k}': not a keypoint name; expected one of {list(KEYPOINT_NAMES)}")
         for f in FINGERS:
             if f not in cfg.fingertips:
                 problems.append(f"key 'fingertips': missing finger '{f}'")
@@ -296,8 +294,7 @@ class Embodiment:
             need_body("root_body", cfg.root_body)
             if hand.name(cfg.root_body) in bodies and m.body(hand.name(cfg.root_body)).parentid[0] != 0:
                 problems.append(
-                    f"key 'root_body': '{hand.name(cfg.root_body)}' is not the root link of "
-                    f"{hand.urdf_path.name}"
+                    f"key 'root_body': '{hand.name(cfg.root_body)}' is not the root link of {hand.urdf_path.name}"
                 )
             for j in cfg.joints:
                 if hand.name(j) not in joints:
@@ -307,13 +304,8 @@ class Embodiment:
                     )
             declared = {hand.name(j) for j in cfg.joints}
             for jn, jt in joints.items():
-                if (
-                    jt in (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
-                    and jn not in declared
-                ):
-                    problems.append(
-                        f"key 'joints': movable joint '{jn}' of {hand.urdf_path.name} is not declared"
-                    )
+                if jt in (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE)) and jn not in declared:
+                    problems.append(f"key 'joints': movable joint '{jn}' of {hand.urdf_path.name} is not declared")
             for k, pts in cfg.keypoints.items():
                 for i, bp in enumerate(pts):
                     need_body(f"keypoints.{k}[{i}].body", bp.body)
@@ -323,14 +315,11 @@ class Embodiment:
                 need_body(f"contact_bodies[{i}]", b)
             if hand.side_cfg.mirror_offsets not in (None, "x", "y", "z"):
                 problems.append(
-                    f"key '{side}.mirror_offsets': expected x, y, z or null, "
-                    f"got '{hand.side_cfg.mirror_offsets}'"
+                    f"key '{side}.mirror_offsets': expected x, y, z or null, got '{hand.side_cfg.mirror_offsets}'"
                 )
             for i, r in enumerate(hand.side_cfg.wrist_rotation):
                 if r.axis not in ("x", "y", "z"):
-                    problems.append(
-                        f"key '{side}.wrist_rotation[{i}].axis': expected x, y or z, got '{r.axis}'"
-                    )
+                    problems.append(f"key '{side}.wrist_rotation[{i}].axis': expected x, y or z, got '{r.axis}'")
         if problems:
             raise EmbodimentError(
                 f"{self.yaml_file or '<embodiment config>'}: embodiment '{self.name}' does not "
@@ -358,8 +347,7 @@ class Embodiment:
                 desc = ", ".join(hand.name(p.body) + _fmt_offset(hand._offset(p)) for p in pts) or "-"
                 lines.append(f"    {k:<22}{desc}")
             tips = ", ".join(
-                f"{f}={hand.name(self.cfg.fingertips[f].body)}"
-                f"{_fmt_offset(hand._offset(self.cfg.fingertips[f]))}"
+                f"{f}={hand.name(self.cfg.fingertips[f].body)}{_fmt_offset(hand._offset(self.cfg.fingertips[f]))}"
                 for f in FINGERS
             )
             lines.append(f"  fingertips: {tips}")

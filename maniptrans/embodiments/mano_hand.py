@@ -95,9 +95,7 @@ def build_mano_model(joints16, tips5, name: str = "mano_hand") -> RobotModel:
     joints: list[JointModel] = []
 
     palm_pts = J[[0, 1, 4, 7, 10]] - wrist
-    offsets = np.array(
-        [[dx, dy, dz] for dx in (-0.01, 0.01) for dy in (-0.011, 0.011) for dz in (-0.01, 0.01)]
-    )
+    offsets = np.array([[dx, dy, dz] for dx in (-0.01, 0.01) for dy in (-0.011, 0.011) for dz in (-0.01, 0.01)])
     palm = LinkModel("wrist", [fit_primitive((palm_pts[:, None, :] + offsets[None]).reshape(-1, 3))])
     inertial_from_primitives(palm, None, DENSITY)
     links.append(palm)
@@ -146,9 +144,7 @@ def build_mano_model(joints16, tips5, name: str = "mano_hand") -> RobotModel:
                     )
                 )
                 if last:
-                    link = LinkModel(
-                        child, [_capsule_between(np.zeros(3), pts[level + 1] - pts[level], radii[level])]
-                    )
+                    link = LinkModel(child, [_capsule_between(np.zeros(3), pts[level + 1] - pts[level], radii[level])])
                     inertial_from_primitives(link, None, DENSITY)
                     links.append(link)
                 else:

@@ -25,9 +25,7 @@ def list_embodiments(extra_conf_dirs: Iterable[str | Path] = ()) -> dict[str, Pa
     return found
 
 
-def load_embodiment(
-    name: str, extra_conf_dirs: Iterable[str | Path] = (), validate: bool = True
-) -> Embodiment:
+def load_embodiment(name: str, extra_conf_dirs: Iterable[str | Path] = (), validate: bool = True) -> Embodiment:
     """Load a registered hand by name (see :func:`list_embodiments`)."""
     registry = list_embodiments(extra_conf_dirs)
     if name not in registry:

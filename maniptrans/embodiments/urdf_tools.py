@@ -112,9 +112,7 @@ class Primitive:
         m_cyl = mass * v_cyl / (v_cyl + 2 * v_hemi)
         m_hemi = (mass - m_cyl) / 2.0
         izz = m_cyl * r * r / 2.0 + 2 * m_hemi * 2.0 / 5.0 * r * r
-        ixx = m_cyl * (h * h / 12.0 + r * r / 4.0) + 2 * m_hemi * (
-            2.0 / 5.0 * r * r + h * h / 4.0 + 3.0 * h * r / 8.0
-        )
+        ixx = m_cyl * (h * h / 12.0 + r * r / 4.0) + 2 * m_hemi * (2.0 / 5.0 * r * r + h * h / 4.0 + 3.0 * h * r / 8.0)
         return np.array([ixx, ixx, izz])
 
 
@@ -280,9 +278,7 @@ def primitive_model_from_urdf(
         if pts is not None:
             model.primitives.append(fit_primitive(pts))
             vendor_mass = lk.inertial.mass if (lk.inertial is not None and keep_vendor_mass) else None
-            inertial_from_primitives(
-                model, vendor_mass if vendor_mass and vendor_mass > 1e-6 else None, density
-            )
+            inertial_from_primitives(model, vendor_mass if vendor_mass and vendor_mass > 1e-6 else None, density)
         links.append(model)
     joints = []
     for j in urdf.robot.joints:

@@ -81,9 +81,7 @@ def _root_pose(hand: Hand, side: str) -> tuple[np.ndarray, np.ndarray]:
     from maniptrans.geometry import matrix_to_quat
 
     wq = matrix_to_quat(torch.as_tensor(DEFAULT_WRIST_ROT[side], dtype=torch.float32))[None]
-    pos, quat = hand.root_pose_from_wrist(
-        torch.as_tensor(DEFAULT_WRIST_POS[side], dtype=torch.float32)[None], wq
-    )
+    pos, quat = hand.root_pose_from_wrist(torch.as_tensor(DEFAULT_WRIST_POS[side], dtype=torch.float32)[None], wq)
     return pos[0].double().numpy(), quat[0].double().numpy()
 
 
@@ -97,9 +95,7 @@ def _add_hand(spec: mujoco.MjSpec, hand: Hand, side: str, emb: Embodiment, sim: 
     body.add_freejoint(name=f"{prefix}root")
     body.add_site(name=f"{prefix}root_site")
     bit = HAND_BITS[side]
-    affinity = (
-        OBJECT_BIT | (TABLE_BIT if sim.hand_table_contact else 0) | (bit if emb.cfg.self_collision else 0)
-    )
+    affinity = OBJECT_BIT | (TABLE_BIT if sim.hand_table_contact else 0) | (bit if emb.cfg.self_collision else 0)
     for b in [body, *body.find_all(mujoco.mjtObj.mjOBJ_BODY)]:
         b.gravcomp = 0.0 if sim.hand_gravity else 1.0
     for g in body.find_all(mujoco.mjtObj.mjOBJ_GEOM):
@@ -126,9 +122,7 @@ def _add_hand(spec: mujoco.MjSpec, hand: Hand, side: str, emb: Embodiment, sim: 
             )
             act.ctrllimited, act.ctrlrange = True, [-1.0, 1.0]
     for jn in hand.joint_names:
-        act = spec.add_actuator(
-            name=f"{prefix}{jn}", trntype=mujoco.mjtTrn.mjTRN_JOINT, target=f"{prefix}{jn}"
-        )
+        act = spec.add_actuator(name=f"{prefix}{jn}", trntype=mujoco.mjtTrn.mjTRN_JOINT, target=f"{prefix}{jn}")
         act.set_to_position(kp=1.0, kv=0.1, inheritrange=True)
 
 
@@ -189,9 +183,7 @@ def build_scene(
     spec.compiler.balanceinertia = True
     spec.worldbody.add_site(name=WORLD_SITE)
     spec.worldbody.add_light(name="top", pos=[0, 0, 1.5], dir=[0, 0, -1])
-    spec.worldbody.add_camera(
-        name="overview", pos=[0.55, -0.55, 0.5], xyaxes=[0.707, 0.707, 0, -0.35, 0.35, 0.87]
-    )
+    spec.worldbody.add_camera(name="overview", pos=[0.55, -0.55, 0.5], xyaxes=[0.707, 0.707, 0, -0.35, 0.35, 0.87])
     tx, ty, tz = sim.table_size
     spec.worldbody.add_geom(
         name="table",

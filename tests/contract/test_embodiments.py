@@ -61,9 +61,7 @@ def test_collision_filtering(name):
     m = build_scene(emb, ("right", "left"), [box], cfg.sim).model
 
     def collide(g1, g2):
-        return bool(
-            (m.geom_contype[g1] & m.geom_conaffinity[g2]) or (m.geom_contype[g2] & m.geom_conaffinity[g1])
-        )
+        return bool((m.geom_contype[g1] & m.geom_conaffinity[g2]) or (m.geom_contype[g2] & m.geom_conaffinity[g1]))
 
     table = m.geom("table").id
     obj = [g for g in range(m.ngeom) if m.geom_bodyid[g] == m.body("box").id][0]

@@ -1,0 +1,4 @@
+# grab in its official layout; point data.path at it and data.mano_model_dir at your MANO model files.
+defaults:
+  - grab_schema
+  - _self_
