@@ -61,7 +61,9 @@ def object_mesh(mesh_path: str | Path) -> trimesh.Trimesh:
             kind, sizes = ref[len(PRIMITIVE_PREFIX) :].split(":")
             return make_mesh(kind, [float(v) for v in sizes.split(",")])
         except ValueError as e:
-            raise ValueError(f"bad primitive mesh reference {ref!r}: {e}; expected e.g. 'primitive:box:0.06,0.06,0.1'")
+            raise ValueError(
+                f"bad primitive mesh reference {ref!r}: {e}; expected e.g. 'primitive:box:0.06,0.06,0.1'"
+            ) from None
     return load_mesh(ref)
 
 
