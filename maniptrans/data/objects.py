@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import torch
 import trimesh
 
 log = logging.getLogger(__name__)
@@ -84,7 +85,9 @@ def load_mesh(path: str | Path) -> trimesh.Trimesh:
     return mesh
 
 
-def convex_parts(mesh: trimesh.Trimesh, max_hulls: int = 32, threshold: float = 0.07) -> list[trimesh.Trimesh]:
+def convex_parts(
+    mesh: trimesh.Trimesh, max_hulls: int = 32, threshold: float = 0.07, max_hull_vertices: int = 64
+) -> list[trimesh.Trimesh]:
     """Convex decomposition for collision: the mesh itself when convex, else CoACD (cached by mesh hash).
 
     A CoACD failure falls back to the single convex hull, with a warning.
@@ -93,6 +96,7 @@ def convex_parts(mesh: trimesh.Trimesh, max_hulls: int = 32, threshold: float = 
         mesh: the object mesh (object frame, metres).
         max_hulls: CoACD ``max_convex_hull``.
         threshold: CoACD concavity threshold.
+        max_hull_vertices: cap on each hull's vertices (fast collision; MuJoCo ``maxhullvert`` caps again).
 
     Returns:
         Convex meshes in the object frame.
@@ -108,7 +112,14 @@ def convex_parts(mesh: trimesh.Trimesh, max_hulls: int = 32, threshold: float = 
     try:
         import coacd
 
-        parts = coacd.run_coacd(coacd.Mesh(mesh.vertices, mesh.faces), threshold=threshold, max_convex_hull=max_hulls)
+        parts = coacd.run_coacd(
+            coacd.Mesh(mesh.vertices, mesh.faces),
+            threshold=threshold,
+            max_convex_hull=max_hulls,
+            decimate=True,  # caps each hull at max_ch_vertex vertices
+            max_ch_vertex=max_hull_vertices,
+            seed=0,
+        )
         hulls = [trimesh.Trimesh(v, f) for v, f in parts]
     except Exception as e:  # CoACD can fail on degenerate input
         warnings.warn(f"CoACD failed ({e}); using the single convex hull", stacklevel=2)
@@ -150,9 +161,80 @@ class RigidObject:
         mass: float | None = None,
         max_hulls: int = 32,
         threshold: float = 0.07,
+        max_hull_vertices: int = 64,
+        density: float = DENSITY,
+        max_mass: float = MAX_MASS,
     ) -> RigidObject:
-        """Decompose ``mesh`` and give it ``mass`` (default: density 200 kg/m^3, at most 0.5 kg)."""
-        if mass is None:
+        """Decompose ``mesh`` and give it ``mass`` (default: ``density`` kg/m^3, at most ``max_mass`` kg)."""
+        if mass is None or not np.isfinite(mass):
             volume = abs(mesh.volume) if mesh.is_volume else abs(mesh.convex_hull.volume)
-            mass = min(DENSITY * volume, MAX_MASS)
-        return cls(name, mesh, convex_parts(mesh, max_hulls, threshold), float(mass))
+            mass = min(density * volume, max_mass)
+        return cls(name, mesh, convex_parts(mesh, max_hulls, threshold, max_hull_vertices), float(mass))
+
+
+def repair_mesh(mesh: trimesh.Trimesh, source: str = "mesh") -> trimesh.Trimesh:
+    """Clean a mesh and make it watertight where possible.
+
+    Merges vertices, drops degenerate and duplicate faces, fixes winding and normals, fills holes; warns when
+    it stays open (its convex hull is then used for volume and inside tests).
+    """
+    mesh = mesh.copy()
+    mesh.merge_vertices()
+    mesh.update_faces(mesh.nondegenerate_faces())
+    mesh.update_faces(mesh.unique_faces())
+    mesh.remove_unreferenced_vertices()
+    trimesh.repair.fix_winding(mesh)
+    trimesh.repair.fix_inversion(mesh)
+    if not mesh.is_watertight:
+        trimesh.repair.fill_holes(mesh)
+    if not mesh.is_watertight:
+        warnings.warn(
+            f"{source}: not watertight after repair; volume and inside tests use its convex hull", stacklevel=2
+        )
+    return mesh
+
+
+def surface_samples(mesh: trimesh.Trimesh, n: int = 1000, seed: int = 0) -> np.ndarray:
+    """``(n, 3)`` points spread evenly over the surface (deterministic for a seed)."""
+    pts, _ = trimesh.sample.sample_surface_even(mesh, n, seed=seed)
+    if len(pts) < n:  # even sampling may return fewer points; top up uniformly
+        extra, _ = trimesh.sample.sample_surface(mesh, n - len(pts), seed=seed + 1)
+        pts = np.concatenate([pts, extra])
+    return np.asarray(pts[:n])
+
+
+def signed_distance(mesh: trimesh.Trimesh, points: np.ndarray) -> np.ndarray:
+    """Signed distances ``(N,)`` (m) from ``points`` ``(N, 3)`` (mesh frame) to the surface; positive outside."""
+    body = mesh if mesh.is_watertight else mesh.convex_hull
+    return -trimesh.proximity.signed_distance(body, np.asarray(points, dtype=np.float64))
+
+
+class BPSEncoder:
+    """Basis point set of an object (REFERENCE.md section 4).
+
+    ``n_points`` basis points are drawn once, uniformly in a ball of ``radius`` around the object origin; an
+    object is encoded by the distance from each basis point to the nearest of ``n_surface`` surface samples,
+    in the object frame.
+
+    Args:
+        n_points: basis points (128).
+        radius: ball radius (m, 0.2).
+        n_surface: surface samples per object (~1000).
+        seed: the basis is a fixed function of the seed.
+    """
+
+    def __init__(self, n_points: int = 128, radius: float = 0.2, n_surface: int = 1000, seed: int = 0):
+        g = torch.Generator().manual_seed(seed)
+        direction = torch.nn.functional.normalize(torch.randn(n_points, 3, generator=g), dim=-1)
+        r = radius * torch.rand(n_points, 1, generator=g) ** (1.0 / 3.0)
+        self.basis = direction * r  # (n_points, 3)
+        self.n_surface = n_surface
+
+    def encode_points(self, surface: torch.Tensor) -> torch.Tensor:
+        """``(B, n_points)`` nearest distances from the basis to surface points ``(B, N, 3)`` (object frame)."""
+        return torch.cdist(self.basis.to(surface)[None].expand(surface.shape[0], -1, -1), surface).amin(-1)
+
+    def encode(self, mesh: trimesh.Trimesh) -> torch.Tensor:
+        """``(n_points,)`` BPS code of a mesh (m)."""
+        pts = torch.as_tensor(surface_samples(mesh, self.n_surface), dtype=torch.float32)
+        return self.encode_points(pts[None])[0]

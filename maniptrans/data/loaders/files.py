@@ -1,0 +1,41 @@
+"""Selecting the files a loader reads: a file, or a folder filtered by names/glob patterns."""
+
+from __future__ import annotations
+
+import fnmatch
+from collections.abc import Iterable
+from pathlib import Path
+
+
+def select_files(path: str | None, patterns: Iterable[str], suffixes: Iterable[str], key: str) -> list[Path]:
+    """Files to load, sorted.
+
+    Args:
+        path: a file, or a folder searched recursively for ``suffixes`` (globs such as ``"*.npy"``).
+        patterns: names or glob patterns matched against file stems (or relative paths); empty keeps all.
+        suffixes: glob patterns of the files of this format.
+        key: the config key holding ``path``, named in errors.
+
+    Raises:
+        FileNotFoundError: ``path`` missing, or nothing matched (the message names the path and patterns).
+    """
+    if not path:
+        raise FileNotFoundError(f"'{key}' is not set; point it at a file or a folder")
+    root = Path(path).expanduser()
+    if not root.exists():
+        raise FileNotFoundError(f"'{key}': {root} does not exist")
+    if root.is_file():
+        return [root]
+    files = sorted({f for s in suffixes for f in root.rglob(s) if not f.name.endswith(".tmp")})
+    patterns = list(patterns)
+    if patterns:
+        files = [
+            f
+            for f in files
+            if any(fnmatch.fnmatch(f.stem, p) or fnmatch.fnmatch(str(f.relative_to(root)), p) for p in patterns)
+        ]
+    if not files:
+        raise FileNotFoundError(
+            f"'{key}': no {'/'.join(suffixes)} files in {root}" + (f" matching {patterns}" if patterns else "")
+        )
+    return files
