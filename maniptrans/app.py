@@ -82,6 +82,25 @@ def view_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     return {"status": "ok", "image": str(out), "nbody": scene.model.nbody, "ngeom": scene.model.ngeom}
 
 
+@register_stage("data")
+def data_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
+    """Load and preprocess ``cfg.data``, write each sequence as ``.npz``, print a summary table."""
+    from maniptrans.data.loaders import load_data
+    from maniptrans.data.npz import save_sequence
+    from maniptrans.data.summary import format_table, summarize
+
+    seqs = load_data(cfg.data)
+    out_dir = Path(cfg.stage.output_dir)
+    out_dir = out_dir if out_dir.is_absolute() else run_dir / out_dir
+    rows = []
+    for seq in seqs:
+        save_sequence(seq, out_dir / f"{seq.name}.npz")
+        rows.append(summarize(seq))
+    print(format_table(rows))
+    print(f"wrote {len(seqs)} sequences to {out_dir}")
+    return {"output_dir": str(out_dir), "sequences": rows}
+
+
 def run(cfg: DictConfig) -> dict[str, Any]:
     """Run the stage ``cfg.stage.name``: save the resolved config, run, save ``result.json``."""
     from hydra.core.hydra_config import HydraConfig

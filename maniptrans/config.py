@@ -181,6 +181,21 @@ class SimConfig:
     wrist: WristConfig = field(default_factory=WristConfig)
 
 
+# --------------------------------------------------------------------------------------------- objects
+@dataclass
+class ObjectsConfig:
+    """Object assets (REFERENCE.md sections 3-4): convex decomposition, mass, BPS."""
+
+    max_hulls: int = 32  # CoACD max_convex_hull
+    threshold: float = 0.07  # CoACD concavity threshold
+    max_hull_vertices: int = 64  # vertices per hull (CoACD decimation; MuJoCo maxhullvert)
+    density: float = 200.0  # kg/m^3
+    max_mass: float = 0.5  # kg, when the mass comes from the density
+    bps_points: int = 128
+    bps_radius: float = 0.2  # m
+    surface_samples: int = 1000
+
+
 # --------------------------------------------------------------------------------------------- data
 @dataclass
 class PreprocessConfig:
@@ -332,6 +347,7 @@ class AppConfig:
     embodiment: EmbodimentConfig = MISSING
     sim: SimConfig = MISSING
     data: Any = MISSING
+    objects: ObjectsConfig = field(default_factory=ObjectsConfig)
     stage: Any = MISSING
     seed: int = 0
 

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from maniptrans.data.objects import PRIMITIVE_PREFIX
 from maniptrans.data.schema import NUM_KEYPOINTS, HandTrajectory, ObjectTrajectory, Sequence, make_sequence
 
 FORMAT = "maniptrans-sequence"
@@ -123,7 +124,7 @@ def load_sequence(path: str | Path, resolve_paths: bool = True) -> Sequence:
         for f, shape in OPTIONAL_OBJECT_FIELDS.items():
             fields[f] = tensor(f"objects.{name}.{f}", shape) if f"objects.{name}.{f}" in data else None
         mesh = str(get(f"objects.{name}.mesh_path"))
-        if resolve_paths and mesh and not Path(mesh).is_absolute():
+        if resolve_paths and mesh and not mesh.startswith(PRIMITIVE_PREFIX) and not Path(mesh).is_absolute():
             mesh = str((path.parent / mesh).resolve())
         objects[name] = ObjectTrajectory(
             **fields, mesh_path=mesh, mass=float(get(f"objects.{name}.mass")), name=name, batch_size=[T]

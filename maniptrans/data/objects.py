@@ -68,8 +68,8 @@ def object_mesh(mesh_path: str | Path) -> trimesh.Trimesh:
     return load_mesh(ref)
 
 
-def load_mesh(path: str | Path) -> trimesh.Trimesh:
-    """Load a triangle mesh file (any format trimesh reads).
+def load_mesh(path: str | Path, repair: bool = True) -> trimesh.Trimesh:
+    """Load a triangle mesh file (any format trimesh reads), repaired by :func:`repair_mesh` unless ``repair`` is off.
 
     Raises:
         ValueError: the file holds no triangles; the message names the file.
@@ -82,7 +82,7 @@ def load_mesh(path: str | Path) -> trimesh.Trimesh:
         raise ValueError(f"{path}: cannot be read as a mesh: {e}") from None
     if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
         raise ValueError(f"{path}: is not a triangle mesh (no faces)")
-    return mesh
+    return repair_mesh(mesh, str(path)) if repair else mesh
 
 
 def convex_parts(

@@ -224,7 +224,7 @@ def mirror(seq: Sequence) -> Sequence:
 
     Positions reflect (``M p``), orientations conjugate (``M R M``, which maps MANO's right wrist frame onto its
     mirrored left frame), velocities follow. Object meshes are NOT mirrored: mirrored data with a chiral object
-    describe a mirrored object (same file, flagged in ``description``). Mirroring twice is the identity.
+    describe a mirrored object (same file; the name gets ``_mirrored``). Mirroring twice is the identity.
     """
     M = MIRROR
 
@@ -267,9 +267,10 @@ def mirror(seq: Sequence) -> Sequence:
             name=o.name,
             batch_size=o.batch_size,
         )
-    tag = " [mirrored]"
+    tag, suffix = " [mirrored]", "_mirrored"
     desc = seq.description[: -len(tag)] if seq.description.endswith(tag) else seq.description + tag
-    return make_sequence(hands, objects, name=seq.name, fps=seq.fps, source=seq.source, description=desc)
+    name = seq.name[: -len(suffix)] if seq.name.endswith(suffix) else seq.name + suffix
+    return make_sequence(hands, objects, name=name, fps=seq.fps, source=seq.source, description=desc)
 
 
 def crop(seq: Sequence, start: int = 0, stop: int | None = None) -> Sequence:
@@ -294,3 +295,66 @@ def add_keypoint_noise(seq: Sequence, sigma: float, generator: torch.Generator |
         new.tip_object_dist = h.tip_object_dist
         hands[side] = new
     return _replace_hands(seq, hands)
+
+
+def tip_object_distances(seq: Sequence, meshes: dict[str, object]) -> Sequence:
+    """Fill every hand's ``tip_object_dist`` ``(T, 5)`` from the object meshes.
+
+    The value is the signed distance (m, positive outside) from each fingertip keypoint to the nearest object
+    surface, min over objects (``inf`` without objects).
+
+    Args:
+        seq: the sequence.
+        meshes: ``{object name: trimesh.Trimesh}`` in each object's frame.
+    """
+    from maniptrans.data.objects import signed_distance
+
+    for side in seq.sides:
+        h = seq.hands[side]
+        tips = h.joints[:, TIPS]  # (T, 5, 3)
+        best = torch.full(tips.shape[:2], math.inf)
+        for name in seq.object_names:
+            o = seq.objects[name]
+            R = quat_to_matrix(o.quat)  # (T, 3, 3)
+            local = torch.einsum("tji,tkj->tki", R, tips - o.pos[:, None])  # R^T (p - pos)
+            d = signed_distance(meshes[name], local.reshape(-1, 3).double().numpy())
+            best = torch.minimum(best, torch.as_tensor(d, dtype=torch.float32).reshape(best.shape))
+        h.tip_object_dist = best
+    return seq
+
+
+def preprocess(seqs: list[Sequence], cfg, meshes_for=None) -> list[Sequence]:
+    """Apply the configured chain (see :class:`maniptrans.config.PreprocessConfig`) to loaded sequences.
+
+    Order: resample, wrist shift, crop, length filter, mirror (adds the mirrored copies), keypoint noise,
+    fingertip-object distances.
+
+    Args:
+        seqs: sequences at their native rate.
+        cfg: a ``PreprocessConfig``.
+        meshes_for: ``callable(seq) -> {object name: mesh}``; default loads ``ObjectTrajectory.mesh_path``.
+    """
+    from maniptrans.data.objects import object_mesh
+
+    if meshes_for is None:
+
+        def meshes_for(seq):
+            return {n: object_mesh(seq.objects[n].mesh_path) for n in seq.object_names}
+
+    gen = torch.Generator().manual_seed(cfg.noise_seed)
+    out = []
+    for seq in seqs:
+        seq = resample(seq, cfg.fps, cfg.velocity_window)
+        if cfg.wrist_shift:
+            seq = apply_wrist_shift(seq)
+        stop = None if cfg.max_frames is None else cfg.start_frame + cfg.max_frames
+        seq = crop(seq, cfg.start_frame, stop)
+        if not long_enough(seq, cfg.min_frames):
+            continue
+        variants = [seq, mirror(seq)] if cfg.mirror else [seq]
+        for v in variants:
+            v = add_keypoint_noise(v, cfg.keypoint_noise, gen)
+            if cfg.tip_distances and v.object_names:
+                v = tip_object_distances(v, meshes_for(v))
+            out.append(v)
+    return out

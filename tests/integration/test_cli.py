@@ -111,3 +111,24 @@ def test_typo_in_yaml_key_fails_at_compose(tmp_path):
     proc = run_app(["embodiment=tri", f"hydra.searchpath=[file://{conf}]"], cwd=tmp_path, check=False)
     assert proc.returncode != 0
     assert "Key 'root_bodyy' not in 'EmbodimentConfig'" in proc.stderr
+
+
+def test_data_stage_writes_sequences_and_prints_summary(tmp_path, shared):
+    track = shared / "data/human/dex_retargeting_mediapipe/human_joint_right.npy"
+    run_dir = tmp_path / "data"
+    proc = run_app(
+        [
+            "stage=data",
+            "data=keypoints",
+            f"data.path={track}",
+            "data.preprocess.mirror=true",
+            f"hydra.run.dir={run_dir}",
+        ],
+        cwd=tmp_path,
+    )
+    assert "human_joint_right_mirrored" in proc.stdout and "grasp_frames" in proc.stdout
+    from maniptrans.data.npz import load_sequence
+
+    files = sorted((run_dir / "sequences").glob("*.npz"))
+    assert [f.stem for f in files] == ["human_joint_right", "human_joint_right_mirrored"]
+    assert load_sequence(files[1]).sides == ["left"]

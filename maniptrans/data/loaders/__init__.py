@@ -43,3 +43,17 @@ def get_loader(name: str) -> Loader:
     if name not in LOADERS:
         raise KeyError(f"unknown data loader '{name}'; available: {sorted(set(BUILTIN) | set(LOADERS))}")
     return LOADERS[name]
+
+
+def load_data(cfg) -> list[Sequence]:
+    """Run the loader ``cfg.name`` and the preprocessing chain ``cfg.preprocess``.
+
+    Args:
+        cfg: a ``DataConfig`` node (``conf/data/<name>.yaml``).
+
+    Returns:
+        Preprocessed sequences (60 fps by default).
+    """
+    from maniptrans.data.preprocess import preprocess
+
+    return preprocess(get_loader(cfg.name)(cfg), cfg.preprocess)

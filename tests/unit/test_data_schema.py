@@ -1,0 +1,189 @@
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from maniptrans.data.npz import SequenceFormatError, load_sequence, save_sequence
+from maniptrans.data.preprocess import (
+    add_keypoint_noise,
+    apply_wrist_shift,
+    make_hand,
+    make_object,
+    mirror,
+    preprocess,
+    resample,
+    wrist_frame_from_keypoints,
+)
+from maniptrans.data.schema import make_sequence
+from maniptrans.geometry import quat_angle, rotvec_to_quat
+
+
+def analytic_sequence(T=90, fps=30.0, bimanual=True, with_object=True):
+    """Wrist moving along x = 0.1 sin(t), rotating about z at 0.5 rad/s; an articulated object on the table."""
+    t = torch.arange(T, dtype=torch.float32) / fps
+    g = torch.Generator().manual_seed(0)
+    offsets = 0.05 * torch.randn(21, 3, generator=g)
+    offsets[0] = 0
+    quat = rotvec_to_quat(torch.stack([torch.zeros(T), torch.zeros(T), 0.5 * t], -1))
+    hands = {}
+    for side, y in (("right", -0.1), ("left", 0.1))[: 2 if bimanual else 1]:
+        wrist = torch.stack([0.1 * torch.sin(t), torch.full((T,), y), torch.full((T,), 0.2)], -1)
+        hands[side] = make_hand(wrist[:, None] + offsets, quat, fps, side)
+    objects = {}
+    if with_object:
+        pos = torch.stack([0.05 * t, torch.zeros(T), torch.full((T,), 0.03)], -1)
+        objects["box"] = make_object(
+            pos, quat, fps, mesh_path="primitive:box:0.06,0.06,0.06", name="box", mass=0.1, articulation=0.3 * t
+        )
+    return make_sequence(hands, objects, name="analytic", fps=fps, source="test", description="analytic motion")
+
+
+def assert_same(a, b):
+    assert a.name == b.name and a.fps == b.fps and a.sides == b.sides and a.object_names == b.object_names
+    for s in a.sides:
+        for f in (
+            "wrist_pos",
+            "wrist_quat",
+            "wrist_lin_vel",
+            "wrist_ang_vel",
+            "joints",
+            "joints_vel",
+            "tip_object_dist",
+        ):
+            assert torch.equal(getattr(a.hands[s], f), getattr(b.hands[s], f)), f
+    for n in a.object_names:
+        for f in ("pos", "quat", "lin_vel", "ang_vel", "articulation", "articulation_vel"):
+            x, y = getattr(a.objects[n], f), getattr(b.objects[n], f)
+            assert (x is None and y is None) or torch.equal(x, y), f
+        assert a.objects[n].mesh_path == b.objects[n].mesh_path and a.objects[n].mass == b.objects[n].mass
+
+
+def test_npz_round_trip_is_exact(tmp_path):
+    seq = analytic_sequence()
+    path = save_sequence(seq, tmp_path / "s.npz")
+    assert_same(seq, load_sequence(path))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.npz"]  # nothing half-written left behind
+    one = analytic_sequence(bimanual=False, with_object=False)
+    assert_same(one, load_sequence(save_sequence(one, tmp_path / "one.npz")))
+
+
+def _corrupt(tmp_path, **changes):
+    path = save_sequence(analytic_sequence(), tmp_path / "s.npz")
+    data = dict(np.load(path))
+    for k, v in changes.items():
+        if v is None:
+            data.pop(k)
+        else:
+            data[k] = v
+    np.savez(path, **data)
+    return path
+
+
+@pytest.mark.parametrize(
+    "change,message",
+    [
+        ({"hands.right.joints": None}, "missing key 'hands.right.joints'"),
+        ({"hands.left.wrist_pos": np.zeros((90, 2), np.float32)}, "'hands.left.wrist_pos' has shape"),
+        ({"objects.box.pos": np.zeros((80, 3), np.float32)}, "'objects.box.pos' has shape"),
+        ({"format_version": np.array(99)}, "newer"),
+        ({"format": np.array("something")}, "key 'format'"),
+    ],
+)
+def test_npz_bad_input_names_file_and_key(tmp_path, change, message):
+    path = _corrupt(tmp_path, **change)
+    with pytest.raises(SequenceFormatError, match=message) as err:
+        load_sequence(path)
+    assert str(path) in str(err.value)
+
+
+def test_npz_nan_is_rejected(tmp_path):
+    joints = np.array(np.load(save_sequence(analytic_sequence(), tmp_path / "x.npz"))["hands.right.joints"])
+    joints[3, 4, 1] = np.nan
+    with pytest.raises(SequenceFormatError, match="'hands.right.joints' contains NaN"):
+        load_sequence(_corrupt(tmp_path, **{"hands.right.joints": joints}))
+
+
+def test_not_an_npz(tmp_path):
+    (tmp_path / "bad.npz").write_text("hello")
+    with pytest.raises(SequenceFormatError, match="bad.npz"):
+        load_sequence(tmp_path / "bad.npz")
+
+
+def test_mirror_twice_is_identity_and_swaps_sides():
+    seq = analytic_sequence(bimanual=False)
+    m = mirror(seq)
+    assert m.sides == ["left"] and m.name == "analytic_mirrored"
+    assert torch.allclose(m.hands["left"].joints[..., 0], -seq.hands["right"].joints[..., 0])
+    mm = mirror(m)
+    assert mm.name == seq.name and mm.description == seq.description
+    for f in ("wrist_pos", "joints", "wrist_lin_vel", "wrist_ang_vel", "joints_vel"):
+        assert torch.allclose(getattr(mm.hands["right"], f), getattr(seq.hands["right"], f), atol=1e-6), f
+    assert quat_angle(mm.hands["right"].wrist_quat, seq.hands["right"].wrist_quat).max() < 1e-3
+    assert torch.allclose(mm.objects["box"].ang_vel, seq.objects["box"].ang_vel, atol=1e-6)
+
+
+def test_mirrored_angular_velocity_matches_mirrored_orientation():
+    m = mirror(analytic_sequence(bimanual=False))
+    h = m.hands["left"]
+    from maniptrans.data.preprocess import angular_velocity
+
+    assert torch.allclose(angular_velocity(h.wrist_quat, m.fps)[2:-2], h.wrist_ang_vel[2:-2], atol=1e-3)
+
+
+def test_resample_gives_analytic_velocities():
+    seq = analytic_sequence(T=91, fps=30.0)
+    r = resample(seq, 60.0)
+    assert r.fps == 60.0 and r.num_frames == 181
+    t = torch.arange(r.num_frames) / 60.0
+    v = r.hands["right"].wrist_lin_vel[5:-5, 0]
+    assert (v - 0.1 * torch.cos(t[5:-5])).abs().max() < 2e-3
+    w = r.hands["right"].wrist_ang_vel[2:-2]
+    assert torch.allclose(w, torch.tensor([0.0, 0.0, 0.5]).expand_as(w), atol=1e-4)
+    assert torch.allclose(r.objects["box"].lin_vel[2:-2, 0], torch.tensor(0.05), atol=1e-5)
+    assert torch.allclose(r.objects["box"].articulation_vel[2:-2], torch.tensor(0.3), atol=1e-4)
+    # slerp: the resampled orientation at t is the rotation by 0.5 t about z
+    expected = rotvec_to_quat(torch.stack([torch.zeros_like(t), torch.zeros_like(t), 0.5 * t], -1))
+    assert quat_angle(r.hands["right"].wrist_quat, expected).max() < 1e-3
+
+
+def test_wrist_shift_moves_wrist_away_from_fingers():
+    seq = analytic_sequence(bimanual=False, with_object=False)
+    j = seq.hands["right"].joints
+    s = apply_wrist_shift(seq).hands["right"]
+    assert torch.allclose(s.joints[:, 0], j[:, 0] - 0.25 * (j[:, 9] - j[:, 0]), atol=1e-6)
+    assert torch.equal(s.joints[:, 1:], j[:, 1:]) and torch.equal(s.wrist_pos, s.joints[:, 0])
+
+
+def test_noise_has_the_requested_sigma():
+    seq = analytic_sequence(T=300, bimanual=False, with_object=False)
+    noisy = add_keypoint_noise(seq, 0.01, torch.Generator().manual_seed(0))
+    diff = noisy.hands["right"].joints - seq.hands["right"].joints
+    assert abs(float(diff.std()) - 0.01) < 5e-4
+
+
+def test_wrist_frame_from_mano_hand_keypoints():
+    """The palm-keypoint estimate recovers the MANO hand's own root orientation within a few degrees."""
+    from maniptrans.embodiments import load_embodiment
+
+    for side in ("right", "left"):
+        hand = load_embodiment("mano").hand(side)
+        g = torch.Generator().manual_seed(1)
+        quat = torch.nn.functional.normalize(torch.randn(32, 4, generator=g), dim=-1)
+        kp = hand.keypoints(hand.default_pose().expand(32, -1), torch.zeros(32, 3), quat)
+        err = quat_angle(wrist_frame_from_keypoints(kp, side), quat)
+        assert math.degrees(float(err.max())) < 8.0
+
+
+def test_preprocess_chain_counts_and_distances():
+    from omegaconf import OmegaConf
+
+    from maniptrans.config import PreprocessConfig
+
+    cfg = OmegaConf.structured(PreprocessConfig(mirror=True, max_frames=60, min_frames=30))
+    out = preprocess([analytic_sequence(T=90, fps=30.0)], cfg)
+    assert len(out) == 2 and all(s.num_frames == 60 and s.fps == 60.0 for s in out)
+    d = out[0].hands["right"].tip_object_dist
+    assert torch.isfinite(d).all() and (d > 0).all()  # the fingertips float well above the box
+    too_short = OmegaConf.structured(PreprocessConfig(min_frames=1000))
+    assert preprocess([analytic_sequence()], too_short) == []
