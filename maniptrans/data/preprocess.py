@@ -201,7 +201,7 @@ def resample(seq: Sequence, fps: float = 60.0, window: int = 3) -> Sequence:
     for side in seq.sides:
         h = seq.hands[side]
         new = make_hand(lerp(h.joints), slerp(h.wrist_quat), fps, side, window, wrist_pos=lerp(h.wrist_pos))
-        new.tip_object_dist = lerp(h.tip_object_dist)
+        new.tip_object_dist = torch.nan_to_num(lerp(h.tip_object_dist), nan=math.inf)  # inf * 0 -> inf
         hands[side] = new
     objects = {}
     for name in seq.object_names:
