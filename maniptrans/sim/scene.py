@@ -48,6 +48,8 @@ class HandIndex:
     wrist_actuators: np.ndarray  # (6,): force xyz, torque xyz (world frame)
     joint_actuators: np.ndarray  # (n_joints,)
     bodies: np.ndarray  # (n_bodies,) every body of the hand
+    contact_bodies: np.ndarray  # (5,) body ids of the declared contact bodies
+    contact_sensors: np.ndarray  # (5, n_objects) sensordata addresses of [found, fx, fy, fz] per (body, object)
 
 
 @dataclass
@@ -198,6 +200,9 @@ def build_scene(
     )
     for side in sides:
         _add_hand(spec, embodiment.hand(side), side, embodiment, sim)
+    object_names = [o.name for o in objects]
+    for side in sides:
+        _add_contact_sensors(spec, embodiment.hand(side), side, embodiment, object_names)
     for i, obj in enumerate(objects):
         if object_poses is not None:
             pos, quat = object_poses[i]
@@ -207,7 +212,7 @@ def build_scene(
     model = spec.compile()
     scene = Scene(spec, model, {}, {})
     for side in sides:
-        scene.hands[side] = _index_hand(model, embodiment.hand(side), side)
+        scene.hands[side] = _index_hand(model, embodiment, side, object_names)
     for obj in objects:
         jnt = model.joint(f"{obj.name}/root")
         scene.objects[obj.name] = ObjectIndex(
@@ -221,7 +226,22 @@ def build_scene(
     return scene
 
 
-def _index_hand(model: mujoco.MjModel, hand: Hand, side: str) -> HandIndex:
+def _contact_sensor_name(side: str, i: int, obj: str) -> str:
+    return f"{side}/contact{i}/{obj}"
+
+
+def _add_contact_sensors(spec: mujoco.MjSpec, hand: Hand, side: str, emb: Embodiment, objects: list[str]) -> None:
+    """One MuJoCo contact sensor per (contact body, object): found count + net force (``reduce=netforce``)."""
+    for i, body in enumerate(emb.cfg.contact_bodies):
+        for obj in objects:
+            sensor = spec.add_sensor(name=_contact_sensor_name(side, i, obj), type=mujoco.mjtSensor.mjSENS_CONTACT)
+            sensor.objtype, sensor.objname = mujoco.mjtObj.mjOBJ_BODY, f"{side}/{hand.name(body)}"
+            sensor.reftype, sensor.refname = mujoco.mjtObj.mjOBJ_BODY, obj
+            sensor.intprm = [3, 3, 1]  # data = found | force, reduce = netforce, num = 1
+
+
+def _index_hand(model: mujoco.MjModel, emb: Embodiment, side: str, objects: list[str]) -> HandIndex:
+    hand = emb.hand(side)
     prefix = f"{side}/"
     root = model.joint(f"{prefix}root")
     joints = [model.joint(prefix + n) for n in hand.joint_names]
@@ -241,6 +261,14 @@ def _index_hand(model: mujoco.MjModel, hand: Hand, side: str) -> HandIndex:
         ),
         joint_actuators=np.array([model.actuator(prefix + n).id for n in hand.joint_names]),
         bodies=np.array(bodies),
+        contact_bodies=np.array([model.body(prefix + hand.name(b)).id for b in emb.cfg.contact_bodies]),
+        contact_sensors=np.array(
+            [
+                [model.sensor(_contact_sensor_name(side, i, o)).adr[0] for o in objects]
+                for i in range(len(emb.cfg.contact_bodies))
+            ],
+            dtype=np.int64,
+        ).reshape(len(emb.cfg.contact_bodies), len(objects)),
     )
 
 

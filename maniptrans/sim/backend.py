@@ -1,0 +1,108 @@
+"""The batched simulation backend interface, implemented on the CPU (``cpu.py``) and the GPU (``warp.py``).
+
+A backend runs ``num_envs`` copies of one compiled scene. State and sensor reads are torch tensors of shape
+``(num_envs, ...)`` on the backend's device; where the backend allows it they are live views of the
+simulator's memory (no copies). A simulation that diverges (NaN/inf state, a huge velocity, or MuJoCo resetting it
+after a bad state) is reported by :meth:`SimBackend.step` so that the environment resets and counts it.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import mujoco
+import torch
+
+#: |qvel| above this (m/s or rad/s) counts as divergence
+MAX_QVEL = 1e4
+
+
+class SimBackend(ABC):
+    """``num_envs`` simulations of one MuJoCo model.
+
+    Args:
+        model: the compiled scene.
+        num_envs: number of parallel simulations.
+    """
+
+    def __init__(self, model: mujoco.MjModel, num_envs: int):
+        self.model = model
+        self.num_envs = num_envs
+
+    device: torch.device
+
+    # ------------------------------------------------------------------ state (num_envs, ...)
+    @property
+    @abstractmethod
+    def qpos(self) -> torch.Tensor:
+        """``(N, nq)`` generalized positions (writable)."""
+
+    @property
+    @abstractmethod
+    def qvel(self) -> torch.Tensor:
+        """``(N, nv)`` generalized velocities (writable)."""
+
+    @property
+    @abstractmethod
+    def ctrl(self) -> torch.Tensor:
+        """``(N, nu)`` controls (writable)."""
+
+    @property
+    @abstractmethod
+    def xpos(self) -> torch.Tensor:
+        """``(N, nbody, 3)`` body positions (m), as of the last step or forward."""
+
+    @property
+    @abstractmethod
+    def xquat(self) -> torch.Tensor:
+        """``(N, nbody, 4)`` body orientations (wxyz)."""
+
+    @property
+    @abstractmethod
+    def sensordata(self) -> torch.Tensor:
+        """``(N, nsensordata)`` sensor readings."""
+
+    @property
+    @abstractmethod
+    def time(self) -> torch.Tensor:
+        """``(N,)`` simulation time (s)."""
+
+    # ------------------------------------------------------------------ commands
+    @abstractmethod
+    def step(self, nsub: int = 1) -> torch.Tensor:
+        """Advance every simulation ``nsub`` physics steps with the current ``ctrl``.
+
+        Returns:
+            ``(N,)`` bool: simulations that diverged during the call (their state is unusable until reset).
+        """
+
+    @abstractmethod
+    def reset(self, ids: torch.Tensor, qpos: torch.Tensor, qvel: torch.Tensor) -> None:
+        """Set simulations ``ids`` ``(K,)`` to ``qpos`` ``(K, nq)``, ``qvel`` ``(K, nv)`` at time zero.
+
+        Derived quantities (positions, sensors) are recomputed.
+        """
+
+    @abstractmethod
+    def forward(self) -> None:
+        """Recompute derived quantities (positions, sensors) of every simulation from its state."""
+
+    # ------------------------------------------------------------------ per-env model fields
+    @abstractmethod
+    def set_gravity(self, gravity: torch.Tensor) -> None:
+        """Per-simulation gravity ``(N, 3)`` (m/s^2)."""
+
+    @abstractmethod
+    def set_geom_friction(self, geom_ids: torch.Tensor, friction: torch.Tensor) -> None:
+        """Per-simulation sliding friction ``(N, G)`` of geoms ``geom_ids`` ``(G,)``."""
+
+    # ------------------------------------------------------------------ helpers shared by backends
+    def _diverged(self, time_before: torch.Tensor, dt: float) -> torch.Tensor:
+        """Divergence test after a step.
+
+        Non-finite or huge state, or MuJoCo having reset the simulation (its time fell instead of advancing).
+        """
+        bad_state = ~torch.isfinite(self.qpos).all(-1) | ~torch.isfinite(self.qvel).all(-1)
+        huge = self.qvel.abs().amax(-1) > MAX_QVEL
+        was_reset = self.time < time_before + 0.5 * dt
+        return bad_state | huge | was_reset

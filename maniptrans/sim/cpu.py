@@ -1,0 +1,87 @@
+"""CPU backend on ``mujoco.batch.Batch``: all cores, state shared with torch through live ``bind()`` arrays."""
+
+from __future__ import annotations
+
+import warnings
+
+import mujoco
+import mujoco.batch
+import numpy as np
+import torch
+
+from maniptrans.sim.backend import SimBackend
+
+
+class CPUBackend(SimBackend):
+    """``num_envs`` simulations on a thread pool (``nthread=0``: all cores).
+
+    State fields (qpos, qvel, ctrl) are zero-copy torch views of the batch's rows; derived fields (xpos, xquat,
+    sensordata, time) are views of the arrays the batch refreshes after every call.
+
+    Args:
+        model: the compiled scene.
+        num_envs: number of simulations.
+        nthread: worker threads (0: all CPUs).
+    """
+
+    def __init__(self, model: mujoco.MjModel, num_envs: int, nthread: int = 0):
+        super().__init__(model, num_envs)
+        self.device = torch.device("cpu")
+        self.batch = mujoco.batch.Batch(model, num_envs, nthread=nthread, persistent=True)
+        self._views = {
+            name: self._bind(name) for name in ("qpos", "qvel", "ctrl", "xpos", "xquat", "sensordata", "time")
+        }
+        self._gravity = None
+        self._friction = None
+        self.batch.forward()
+
+    def _bind(self, name: str) -> torch.Tensor:
+        # derived fields come back read-only (refreshed in place after every call): torch views of them are live
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)  # torch warns about non-writable arrays
+            return torch.from_numpy(self.batch.bind(name))
+
+    qpos = property(lambda self: self._views["qpos"])
+    qvel = property(lambda self: self._views["qvel"])
+    ctrl = property(lambda self: self._views["ctrl"])
+    xpos = property(lambda self: self._views["xpos"])
+    xquat = property(lambda self: self._views["xquat"])
+    sensordata = property(lambda self: self._views["sensordata"])
+    time = property(lambda self: self._views["time"])
+
+    def step(self, nsub: int = 1) -> torch.Tensor:
+        """See :meth:`SimBackend.step`; errors MuJoCo raises for some simulations mark them diverged."""
+        before = self.time.clone()
+        failed = torch.zeros(self.num_envs, dtype=torch.bool)
+        try:
+            self.batch.step(nstep=nsub, stage=mujoco.mjtStage.mjSTAGE_VEL)
+        except mujoco.batch.SimulationError as e:
+            failed[torch.as_tensor(np.asarray(e.ids), dtype=torch.long)] = True
+        return failed | self._diverged(before, self.model.opt.timestep * nsub * 0.999)
+
+    def reset(self, ids: torch.Tensor, qpos: torch.Tensor, qvel: torch.Tensor) -> None:
+        """See :meth:`SimBackend.reset`."""
+        idx = ids.cpu().numpy()
+        if len(idx) == 0:
+            return
+        self.batch.reset(idx, stage=mujoco.mjtStage.mjSTAGE_NONE)
+        self.qpos[ids] = qpos.to(self.qpos)
+        self.qvel[ids] = qvel.to(self.qvel)
+        self.batch.forward(idx, stage=mujoco.mjtStage.mjSTAGE_VEL)
+
+    def forward(self) -> None:
+        """See :meth:`SimBackend.forward`."""
+        self.batch.forward(stage=mujoco.mjtStage.mjSTAGE_VEL)
+
+    def set_gravity(self, gravity: torch.Tensor) -> None:
+        """See :meth:`SimBackend.set_gravity`."""
+        if self._gravity is None:
+            self._gravity = self.batch.expand("opt.gravity")
+        self._gravity[:] = gravity.cpu().numpy()
+        self.batch.set_const()
+
+    def set_geom_friction(self, geom_ids: torch.Tensor, friction: torch.Tensor) -> None:
+        """See :meth:`SimBackend.set_geom_friction`."""
+        if self._friction is None:
+            self._friction = self.batch.expand("geom_friction")
+        self._friction[:, geom_ids.cpu().numpy(), 0] = friction.cpu().numpy()
