@@ -179,6 +179,7 @@ class SimConfig:
     max_hull_vertices: int = 64
     friction: FrictionConfig = field(default_factory=FrictionConfig)
     wrist: WristConfig = field(default_factory=WristConfig)
+    wrist_ctrl_limit: float = 3.0  # wrist commands (imitator + residual may sum past 1)
 
 
 # --------------------------------------------------------------------------------------------- objects
@@ -289,6 +290,74 @@ class SyntheticDataConfig(DataConfig):
     # bimanual_two (two hands, one object each), handover
     tasks: list[str] = field(default_factory=lambda: ["single"])
     shapes: list[str] = field(default_factory=lambda: ["box", "cylinder", "sphere"])
+
+
+# --------------------------------------------------------------------------------------------- environment
+@dataclass
+class RewardConfig:
+    """Reward terms ``weight * exp(-decay * error)`` (REFERENCE.md section 5); finger groups come from the
+    embodiment's ``reward_groups``. Residual-only terms are used when the task adds them.
+    """
+
+    wrist_pos: list[float] = field(default_factory=lambda: [0.1, 40.0])
+    wrist_rot: list[float] = field(default_factory=lambda: [0.6, 1.0])
+    wrist_vel: list[float] = field(default_factory=lambda: [0.1, 1.0])
+    wrist_ang_vel: list[float] = field(default_factory=lambda: [0.05, 1.0])
+    joints_vel: list[float] = field(default_factory=lambda: [0.1, 1.0])
+    power: list[float] = field(default_factory=lambda: [0.5, 10.0])
+    wrist_power: list[float] = field(default_factory=lambda: [0.5, 2.0])
+    object_pos: list[float] = field(default_factory=lambda: [5.0, 80.0])
+    object_rot: list[float] = field(default_factory=lambda: [1.0, 3.0])
+    object_vel: list[float] = field(default_factory=lambda: [0.1, 1.0])
+    object_ang_vel: list[float] = field(default_factory=lambda: [0.1, 1.0])
+    contact: list[float] = field(default_factory=lambda: [1.0, 1.0])
+
+
+@dataclass
+class TerminationConfig:
+    """Early terminations (REFERENCE.md section 6)."""
+
+    object_pos: float = 0.02  # m, at curriculum scale 0.7 (times s^3 / 0.343)
+    object_rot_deg: float = 30.0  # deg, same scaling
+    contact_ref_distance: float = 0.005  # m: a reference fingertip this close to the object is a firm grasp
+    contact_frames: int = 3  # frames without contact force before a contact failure
+    max_wrist_vel: float = 100.0
+    max_wrist_ang_vel: float = 200.0
+    max_joint_vel: float = 100.0  # mean over joints
+    max_object_vel: float = 100.0
+    max_object_ang_vel: float = 200.0
+
+
+@dataclass
+class CurriculumConfig:
+    """Threshold scale ``s = 0.7 + 0.3 (2e)^(-t/T)`` (t: control steps of the env batch so far), and in
+    training the residual stage's gravity 0 -> 1 and object friction 3x -> 1x over ``ramp_frames``.
+    """
+
+    threshold_frames: float = 128000.0  # T; the residual stage uses 3200
+    ramp_frames: float = 1920.0
+    gravity_start: float = 0.0
+    friction_start: float = 3.0
+
+
+@dataclass
+class EnvConfig:
+    """The tracking environment (``maniptrans.envs``)."""
+
+    task: str = "imitator"  # imitator | residual (the residual task adds object terms to the imitator's)
+    num_envs: int = 64
+    seed: int = 0
+    training: bool = True  # curriculum, random start frames, init noise; False: deterministic evaluation
+    action_alpha: float = 0.4  # moving average of targets and wrist commands
+    check_after: int | None = None  # frames before terminations apply (default: imitator 20, residual 8)
+    start_fraction: float = 0.98  # reference state initialisation: start frame in [0, 0.98 T)
+    init_noise_pos: float = 0.01  # m, imitator only
+    init_noise_rot_deg: float = 10.0
+    init_noise_joint: float = 0.05  # rad
+    success_margin: int = 4  # an episode succeeds when it reaches frame T - 1 - margin without failing
+    rewards: RewardConfig = field(default_factory=RewardConfig)
+    terminations: TerminationConfig = field(default_factory=TerminationConfig)
+    curriculum: CurriculumConfig = field(default_factory=CurriculumConfig)
 
 
 # --------------------------------------------------------------------------------------------- stages

@@ -59,6 +59,16 @@ class SimBackend(ABC):
 
     @property
     @abstractmethod
+    def xipos(self) -> torch.Tensor:
+        """``(N, nbody, 3)`` body centres of mass (m)."""
+
+    @property
+    @abstractmethod
+    def actuator_force(self) -> torch.Tensor:
+        """``(N, nu)`` actuator forces (N or N m)."""
+
+    @property
+    @abstractmethod
     def sensordata(self) -> torch.Tensor:
         """``(N, nsensordata)`` sensor readings."""
 

@@ -24,13 +24,13 @@ class CPUBackend(SimBackend):
         nthread: worker threads (0: all CPUs).
     """
 
+    FIELDS = ("qpos", "qvel", "ctrl", "xpos", "xquat", "xipos", "actuator_force", "sensordata", "time")
+
     def __init__(self, model: mujoco.MjModel, num_envs: int, nthread: int = 0):
         super().__init__(model, num_envs)
         self.device = torch.device("cpu")
         self.batch = mujoco.batch.Batch(model, num_envs, nthread=nthread, persistent=True)
-        self._views = {
-            name: self._bind(name) for name in ("qpos", "qvel", "ctrl", "xpos", "xquat", "sensordata", "time")
-        }
+        self._views = {name: self._bind(name) for name in self.FIELDS}
         self._gravity = None
         self._friction = None
         self.batch.forward()
@@ -46,6 +46,8 @@ class CPUBackend(SimBackend):
     ctrl = property(lambda self: self._views["ctrl"])
     xpos = property(lambda self: self._views["xpos"])
     xquat = property(lambda self: self._views["xquat"])
+    xipos = property(lambda self: self._views["xipos"])
+    actuator_force = property(lambda self: self._views["actuator_force"])
     sensordata = property(lambda self: self._views["sensordata"])
     time = property(lambda self: self._views["time"])
 

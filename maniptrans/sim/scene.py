@@ -122,7 +122,7 @@ def _add_hand(spec: mujoco.MjSpec, hand: Hand, side: str, emb: Embodiment, sim: 
                 refsite=WORLD_SITE,
                 gear=g6,
             )
-            act.ctrllimited, act.ctrlrange = True, [-1.0, 1.0]
+            act.ctrllimited, act.ctrlrange = True, [-sim.wrist_ctrl_limit, sim.wrist_ctrl_limit]
     for jn in hand.joint_names:
         act = spec.add_actuator(name=f"{prefix}{jn}", trntype=mujoco.mjtTrn.mjTRN_JOINT, target=f"{prefix}{jn}")
         act.set_to_position(kp=1.0, kv=0.1, inheritrange=True)

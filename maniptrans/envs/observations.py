@@ -1,0 +1,116 @@
+"""Observation terms (REFERENCE.md section 4), pure functions ``(state, next_ref, ctx) -> (N, D)``.
+
+Per hand the parts are concatenated right then left (bimanual). ``next_ref`` is the reference at frame t + 1
+(what the policy should reach next). "delta" = reference minus current. World frame throughout.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+
+from maniptrans.envs.state import SimState
+from maniptrans.geometry import quat_conj, quat_mul
+
+
+@dataclass
+class ObsContext:
+    """Static or slowly changing inputs of the observation terms.
+
+    Attributes:
+        bps: ``(K, 128)`` BPS code of each object (m), or None.
+        gravity: ``(N,)`` current gravity magnitude per env (m/s^2).
+    """
+
+    bps: torch.Tensor | None = None
+    gravity: torch.Tensor | None = None
+
+
+def _flat(x: torch.Tensor) -> torch.Tensor:
+    return x.reshape(x.shape[0], -1)
+
+
+def proprioception(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
+    """Per hand: q, cos q, sin q, and the wrist state (13: position zeroed, quaternion, linear and angular
+    velocity).
+    """
+    zeros = torch.zeros_like(s.root_pos)
+    wrist = torch.cat([zeros, s.root_quat, s.root_lin_vel, s.root_ang_vel], -1)
+    return _flat(torch.cat([s.q, torch.cos(s.q), torch.sin(s.q), wrist], -1))
+
+
+def privileged(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
+    """Per hand: joint velocities ``dq``."""
+    return _flat(s.dq)
+
+
+def hand_target(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
+    """Per hand, from the next reference frame: delta wrist pos, wrist lin vel, delta lin vel, wrist quat, delta
+    quat, ang vel, delta ang vel, then delta keypoint pos, keypoint vel, delta keypoint vel (3 per tracked point).
+    """
+    dq = quat_mul(r["root_quat"], quat_conj(s.root_quat))
+    wrist = torch.cat(
+        [
+            r["root_pos"] - s.root_pos,
+            r["wrist_lin_vel"],
+            r["wrist_lin_vel"] - s.root_lin_vel,
+            r["root_quat"],
+            dq,
+            r["wrist_ang_vel"],
+            r["wrist_ang_vel"] - s.root_ang_vel,
+        ],
+        -1,
+    )  # (N, H, 23)
+    pts = torch.cat([r["points"] - s.points, r["points_vel"], r["points_vel"] - s.points_vel], -1)
+    return _flat(torch.cat([wrist, pts.flatten(-2)], -1))
+
+
+def object_privileged(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
+    """Per hand and object: object pos relative to the wrist, quat, lin vel, ang vel, centre of mass relative
+    to the wrist, weight (N); per hand: contact force on the five contact bodies as xyz + norm.
+    """
+    rel = s.obj_pos[:, None] - s.root_pos[:, :, None]  # (N, H, K, 3)
+    com = s.obj_com[:, None] - s.root_pos[:, :, None]
+    H = s.root_pos.shape[1]
+    weight = (s.obj_mass * c.gravity[:, None])[:, None, :, None].expand(-1, H, -1, -1)
+    per_obj = torch.cat(
+        [
+            rel,
+            s.obj_quat[:, None].expand(-1, H, -1, -1),
+            s.obj_lin_vel[:, None].expand(-1, H, -1, -1),
+            s.obj_ang_vel[:, None].expand(-1, H, -1, -1),
+            com,
+            weight,
+        ],
+        -1,
+    )  # (N, H, K, 17)
+    forces = torch.cat([s.contact_force, s.contact_force.norm(dim=-1, keepdim=True)], -1)  # (N, H, 5, 4)
+    return _flat(torch.cat([per_obj.flatten(-2), forces.flatten(-2)], -1))
+
+
+def object_target(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
+    """Per object: delta pos, ref lin vel, delta lin vel, ref quat, delta quat, ref ang vel, delta ang vel, BPS;
+    per hand: object-to-keypoint-body distances (per object) and the reference fingertip-object distances.
+    """
+    dq = quat_mul(r["obj_quat"], quat_conj(s.obj_quat))
+    per_obj = torch.cat(
+        [
+            r["obj_pos"] - s.obj_pos,
+            r["obj_lin_vel"],
+            r["obj_lin_vel"] - s.obj_lin_vel,
+            r["obj_quat"],
+            dq,
+            r["obj_ang_vel"],
+            r["obj_ang_vel"] - s.obj_ang_vel,
+            c.bps[None].expand(s.obj_pos.shape[0], -1, -1),
+        ],
+        -1,
+    )  # (N, K, 23 + 128)
+    dist = (s.points[:, :, None] - s.obj_pos[:, None, :, None]).norm(dim=-1)  # (N, H, K, P)
+    per_hand = torch.cat([dist.flatten(-2), r["tip_dist"].clamp(max=1.0)], -1)
+    return torch.cat([_flat(per_obj), _flat(per_hand)], -1)
+
+
+IMITATOR_OBSERVATIONS = {"proprio": proprioception, "privileged": privileged, "target": hand_target}
+RESIDUAL_OBSERVATIONS = {"object_privileged": object_privileged, "object_target": object_target}

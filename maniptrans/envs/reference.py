@@ -1,0 +1,138 @@
+"""Reference trajectories of many sequences, padded and stacked for vectorised lookup by (sequence, frame)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+
+from maniptrans.data.schema import Sequence
+from maniptrans.embodiments import Hand
+
+
+@dataclass
+class HandInit:
+    """Robot states per reference frame used to initialise episodes (from retargeting).
+
+    Attributes:
+        root_pos: ``(T, 3)`` robot root position (m).
+        root_quat: ``(T, 4)`` robot root orientation (wxyz).
+        q: ``(T, n_joints)`` joint positions.
+    """
+
+    root_pos: torch.Tensor
+    root_quat: torch.Tensor
+    q: torch.Tensor
+
+
+def aligned_init(hand: Hand, seq: Sequence, side: str) -> HandInit:
+    """Initial states without retargeting: the root placed by the wrist alignment, joints at the default pose."""
+    h = seq.hands[side]
+    pos, quat = hand.root_pose_from_wrist(h.wrist_pos, h.wrist_quat)
+    return HandInit(pos, quat, hand.default_pose().expand(seq.num_frames, -1).clone())
+
+
+def _pad(x: torch.Tensor, T: int) -> torch.Tensor:
+    """Pad frames (dim 0) to ``T`` by repeating the last frame."""
+    if x.shape[0] >= T:
+        return x[:T]
+    return torch.cat([x, x[-1:].expand(T - x.shape[0], *x.shape[1:])])
+
+
+class ReferenceBank:
+    """References of ``S`` sequences for ``H`` hands (``sides``) and ``K`` objects, as ``(S, T_max, ...)`` tensors.
+
+    Args:
+        sequences: preprocessed sequences; all must have every side in ``sides`` and the same object names.
+        sides: hands simulated, e.g. ``["right"]`` or ``["right", "left"]``.
+        hands: the embodiment's :class:`Hand` per side (for the keypoint map of the tracked points).
+        inits: per sequence, ``{side: HandInit}`` (retargeted states); None uses :func:`aligned_init`.
+        device: where the tensors live.
+
+    Raises:
+        ValueError: a sequence lacks a side, or the sequences' objects differ.
+    """
+
+    def __init__(
+        self,
+        sequences: list[Sequence],
+        sides: list[str],
+        hands: dict[str, Hand],
+        inits: list[dict[str, HandInit]] | None = None,
+        device: torch.device | str = "cpu",
+    ):
+        if not sequences:
+            raise ValueError("at least one sequence is needed")
+        objects = sequences[0].object_names
+        for seq in sequences:
+            missing = [s for s in sides if s not in seq.sides]
+            if missing:
+                raise ValueError(f"sequence '{seq.name}' has no {missing} hand (it has {seq.sides})")
+            if seq.object_names != objects:
+                raise ValueError(
+                    f"sequences in one environment must share their objects: '{seq.name}' has "
+                    f"{seq.object_names}, '{sequences[0].name}' has {objects}"
+                )
+        self.sides, self.object_names = list(sides), list(objects)
+        self.names = [s.name for s in sequences]
+        self.length = torch.tensor([s.num_frames for s in sequences], device=device)
+        self.fps = sequences[0].fps
+        T = int(self.length.max())
+        inits = inits or [{side: aligned_init(hands[side], s, side) for side in sides} for s in sequences]
+
+        def stack(get) -> torch.Tensor:
+            return torch.stack(
+                [torch.stack([_pad(get(seq, i, side), T) for side in sides], 1) for i, seq in enumerate(sequences)]
+            ).to(device)
+
+        kp_index = {side: hands[side].keypoint_points[0] for side in sides}
+        self.wrist_pos = stack(lambda s, i, side: s.hands[side].wrist_pos)  # (S, T, H, 3)
+        self.wrist_quat = stack(lambda s, i, side: s.hands[side].wrist_quat)
+        self.wrist_lin_vel = stack(lambda s, i, side: s.hands[side].wrist_lin_vel)
+        self.wrist_ang_vel = stack(lambda s, i, side: s.hands[side].wrist_ang_vel)
+        self.joints = stack(lambda s, i, side: s.hands[side].joints)  # (S, T, H, 21, 3)
+        self.points = stack(lambda s, i, side: s.hands[side].joints[:, kp_index[side]])  # (S, T, H, P, 3)
+        self.points_vel = stack(lambda s, i, side: s.hands[side].joints_vel[:, kp_index[side]])
+        self.tips = stack(lambda s, i, side: s.hands[side].joints[:, [4, 8, 12, 16, 20]])  # (S, T, H, 5, 3)
+        self.tip_dist = stack(lambda s, i, side: s.hands[side].tip_object_dist)  # (S, T, H, 5)
+        self.init_root_pos = stack(lambda s, i, side: inits[i][side].root_pos)
+        self.init_root_quat = stack(lambda s, i, side: inits[i][side].root_quat)
+        self.init_q = stack(lambda s, i, side: inits[i][side].q)
+
+        def stack_obj(field: str) -> torch.Tensor | None:
+            if not objects:
+                return None
+            return torch.stack(
+                [torch.stack([_pad(getattr(seq.objects[o], field), T) for o in objects], 1) for seq in sequences]
+            ).to(device)
+
+        self.obj_pos = stack_obj("pos")  # (S, T, K, 3) or None
+        self.obj_quat = stack_obj("quat")
+        self.obj_lin_vel = stack_obj("lin_vel")
+        self.obj_ang_vel = stack_obj("ang_vel")
+
+    @property
+    def num_sequences(self) -> int:
+        """``S``."""
+        return len(self.names)
+
+    def frame(self, seq: torch.Tensor, t: torch.Tensor) -> dict[str, torch.Tensor]:
+        """Reference values at frames ``t`` ``(N,)`` of sequences ``seq`` ``(N,)`` (clamped to each length)."""
+        t = torch.minimum(t, self.length[seq] - 1)
+        out = {
+            k: getattr(self, k)[seq, t]
+            for k in (
+                "wrist_pos",
+                "wrist_quat",
+                "wrist_lin_vel",
+                "wrist_ang_vel",
+                "joints",
+                "points",
+                "points_vel",
+                "tips",
+                "tip_dist",
+            )
+        }
+        if self.obj_pos is not None:
+            out.update({k: getattr(self, k)[seq, t] for k in ("obj_pos", "obj_quat", "obj_lin_vel", "obj_ang_vel")})
+        return out

@@ -1,0 +1,402 @@
+"""The TorchRL tracking environment for both ManipTrans stages (``batch_size=(num_envs,)``).
+
+One class serves the imitator and the residual stage: the :class:`~maniptrans.envs.tasks.Task` decides which
+observation, reward and termination terms run. Actions per hand (REFERENCE.md section 3): 6 wrist values
+(force xyz, torque xyz, world frame) then one per joint, each in [-1, 1] (wrist up to ``sim.wrist_ctrl_limit``
+so that imitator + residual may sum); joint targets ``lo + (a + 1)/2 (hi - lo)`` and the wrist commands pass
+through a moving average (alpha 0.4). Bimanual actions are ``[right wrist, right joints, left wrist, left
+joints]``. A diverging simulation is terminated, counted in ``("info", "diverged")`` and reset next time.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import torch
+from tensordict import TensorDict, TensorDictBase
+from torchrl.data import Bounded, Categorical, Composite, Unbounded
+from torchrl.envs import EnvBase
+
+from maniptrans.config import KEYPOINT_NAMES, EnvConfig, ObjectsConfig, RewardConfig, SimConfig
+from maniptrans.data.objects import BPSEncoder, RigidObject, object_mesh
+from maniptrans.data.schema import Sequence
+from maniptrans.embodiments import Embodiment
+from maniptrans.envs.curriculum import Curriculum
+from maniptrans.envs.observations import ObsContext
+from maniptrans.envs.reference import HandInit, ReferenceBank
+from maniptrans.envs.rewards import RewardParams, fingers
+from maniptrans.envs.state import SimState, StateReader
+from maniptrans.envs.tasks import TASKS, Task
+from maniptrans.envs.terminations import TerminationParams
+from maniptrans.geometry import quat_apply, quat_conj, quat_mul, rotvec_to_quat
+from maniptrans.sim.cpu import CPUBackend
+from maniptrans.sim.scene import build_scene
+
+GROUP_ORDER = ("thumb_tip", "index_tip", "middle_tip", "ring_tip", "pinky_tip", "level_1", "level_2")
+
+
+class TrackingEnv(EnvBase):
+    """Track reference hand (and object) trajectories with a robot hand in MuJoCo.
+
+    Args:
+        embodiment: the hand plugin.
+        sequences: preprocessed sequences (60 fps); each env samples one per episode. They must all have the
+            ``sides`` hands and the same objects.
+        cfg: environment settings (task, num_envs, curriculum, rewards, terminations).
+        sim: physics settings.
+        sides: hands to simulate (default: the first sequence's).
+        inits: per sequence ``{side: HandInit}`` from retargeting (default: wrist alignment + default pose).
+        objects_cfg: object asset settings (convex decomposition, BPS); defaults when None.
+        backend_cls: the simulation backend class (CPU by default).
+    """
+
+    def __init__(
+        self,
+        embodiment: Embodiment,
+        sequences: list[Sequence],
+        cfg: EnvConfig,
+        sim: SimConfig,
+        sides: list[str] | None = None,
+        inits: list[dict[str, HandInit]] | None = None,
+        objects_cfg=None,
+        backend_cls=CPUBackend,
+    ):
+        self.task: Task = TASKS[cfg.task]
+        self.cfg, self.sim_cfg = cfg, sim
+        objects_cfg = objects_cfg or ObjectsConfig()
+        sides = list(sides or sequences[0].sides)
+        if self.task.needs_objects and not sequences[0].object_names:
+            raise ValueError(f"task '{self.task.name}' needs sequences with objects; '{sequences[0].name}' has none")
+        super().__init__(device="cpu", batch_size=torch.Size([cfg.num_envs]))
+        self.embodiment, self.sides = embodiment, sides
+        hands = {s: embodiment.hand(s) for s in sides}
+        self.bank = ReferenceBank(sequences, sides, hands, inits)
+        # the scene: objects from the first sequence (all sequences share them)
+        first = sequences[0]
+        meshes = (
+            {n: object_mesh(first.objects[n].mesh_path) for n in first.object_names} if self.task.needs_objects else {}
+        )
+        objs = [
+            RigidObject.from_mesh(
+                n,
+                meshes[n],
+                first.objects[n].mass,
+                objects_cfg.max_hulls,
+                objects_cfg.threshold,
+                objects_cfg.max_hull_vertices,
+                objects_cfg.density,
+                objects_cfg.max_mass,
+            )
+            for n in meshes
+        ]
+        poses = [(first.objects[n].pos[0].tolist(), first.objects[n].quat[0].tolist()) for n in meshes]
+        self.scene = build_scene(embodiment, tuple(sides), objs, sim, poses)
+        self.backend = backend_cls(self.scene.model, cfg.num_envs)
+        self.reader = StateReader(self.scene, sides, sim)
+        self.num_objects = len(objs)
+        self._setup_constants(hands, objs, objects_cfg)
+        self._setup_buffers()
+        self.curriculum = Curriculum(cfg.curriculum, self.task.threshold_frames, self.task.ramp_physics, cfg.training)
+        self._make_specs()
+
+    # ------------------------------------------------------------------ set-up
+    def _setup_constants(self, hands, objs, objects_cfg) -> None:
+        H = len(self.sides)
+        hand = hands[self.sides[0]]
+        self.n_joints = hand.num_joints
+        self.limits = torch.stack([hands[s].joint_limits for s in self.sides]).double()  # (H, n, 2)
+        groups = self.embodiment.cfg.reward_groups
+        kp_of_point = hand.keypoint_points[0]
+        names = [g for g in GROUP_ORDER if g in groups] + [g for g in groups if g not in GROUP_ORDER]
+        mask = torch.stack(
+            [
+                torch.tensor(
+                    [KEYPOINT_NAMES[k] in groups[g].keypoints for k in kp_of_point.tolist()], dtype=torch.float64
+                )
+                for g in names
+            ]
+        )
+        has = mask.sum(-1) > 0
+        weight = torch.tensor([groups[g].weight for g in names], dtype=torch.float64) * has
+        decay = torch.tensor([groups[g].decay for g in names], dtype=torch.float64)
+        r = self.cfg.rewards
+        terms = {f.name: tuple(getattr(r, f.name)) for f in dataclasses.fields(RewardConfig)}
+        self.reward_params = RewardParams(terms, mask, weight, decay, names)
+        self.group_threshold = torch.tensor([groups[g].threshold for g in names], dtype=torch.float64)
+        bps = None
+        if objs:
+            enc = BPSEncoder(objects_cfg.bps_points, objects_cfg.bps_radius, objects_cfg.surface_samples)
+            bps = torch.stack([enc.encode(o.mesh) for o in objs]).double()
+        self.obs_ctx = ObsContext(bps=bps, gravity=torch.full((self.cfg.num_envs,), 9.81, dtype=torch.float64))
+        self.alpha = self.cfg.action_alpha
+        self.action_dim = H * (6 + self.n_joints)
+        self.dt = self.sim_cfg.timestep * self.sim_cfg.substeps
+        # object geoms whose friction the curriculum scales
+        m = self.scene.model
+        self.object_geoms = torch.tensor(
+            [g for g in range(m.ngeom) if m.geom_bodyid[g] in [o.body for o in self.scene.objects.values()]],
+            dtype=torch.long,
+        )
+        self.object_friction = (
+            torch.as_tensor(m.geom_friction[self.object_geoms.numpy(), 0]) if len(self.object_geoms) else torch.zeros(0)
+        )
+        # targets of the robot root from the human wrist, per sequence and frame
+        self.bank.root_pos, self.bank.root_quat = self._root_targets(hands)
+
+    def _root_targets(self, hands):
+        pos, quat = [], []
+        for h, side in enumerate(self.sides):
+            wp, wq = self.bank.wrist_pos[:, :, h], self.bank.wrist_quat[:, :, h]
+            S, T = wp.shape[:2]
+            p, q = hands[side].root_pose_from_wrist(wp.reshape(-1, 3), wq.reshape(-1, 4))
+            pos.append(p.reshape(S, T, 3))
+            quat.append(q.reshape(S, T, 4))
+        return torch.stack(pos, 2).double(), torch.stack(quat, 2).double()
+
+    def _setup_buffers(self) -> None:
+        N, H = self.cfg.num_envs, len(self.sides)
+        self.seq = torch.zeros(N, dtype=torch.long)
+        self.t = torch.zeros(N, dtype=torch.long)
+        self.steps = torch.zeros(N, dtype=torch.long)
+        self.joint_target = torch.zeros(N, H, self.n_joints, dtype=torch.float64)
+        self.wrist_cmd = torch.zeros(N, H, 6, dtype=torch.float64)
+        self.prev_points: torch.Tensor | None = None
+        self.no_contact = torch.zeros(N, H, 5, dtype=torch.long)
+        self.needs_reset = torch.ones(N, dtype=torch.bool)
+        self.diverged_total = 0
+        self.generator = torch.Generator().manual_seed(self.cfg.seed)
+        self.state: SimState | None = None
+
+    def _make_specs(self) -> None:
+        N = self.cfg.num_envs
+        ids = torch.arange(N)
+        self._reset_envs(ids)
+        obs = self._observations()
+        lim = self.sim_cfg.wrist_ctrl_limit
+        per_hand = torch.cat([torch.full((6,), lim), torch.ones(self.n_joints)])
+        high = per_hand.repeat(len(self.sides))
+        self.action_spec = Bounded(
+            low=-high.expand(N, -1), high=high.expand(N, -1), shape=(N, self.action_dim), dtype=torch.float32
+        )
+        obs_specs = {k: Unbounded(shape=(N, v.shape[-1]), dtype=torch.float32) for k, v in obs.items()}
+        term_names = list(self.task.rewards) + list(self.reward_params.group_names)
+        self.observation_spec = Composite(
+            observation=Composite(obs_specs, shape=(N,)),
+            reward_terms=Composite({k: Unbounded(shape=(N, 1), dtype=torch.float32) for k in term_names}, shape=(N,)),
+            info=Composite(
+                success=Categorical(2, shape=(N, 1), dtype=torch.bool),
+                diverged=Categorical(2, shape=(N, 1), dtype=torch.bool),
+                frame=Unbounded(shape=(N, 1), dtype=torch.int64),
+                sequence=Unbounded(shape=(N, 1), dtype=torch.int64),
+                **{f"fail_{k}": Categorical(2, shape=(N, 1), dtype=torch.bool) for k in self.task.terminations},
+                shape=(N,),
+            ),
+            shape=(N,),
+        )
+        self.reward_spec = Unbounded(shape=(N, 1), dtype=torch.float32)
+        self.done_spec = Composite(
+            done=Categorical(2, shape=(N, 1), dtype=torch.bool),
+            terminated=Categorical(2, shape=(N, 1), dtype=torch.bool),
+            truncated=Categorical(2, shape=(N, 1), dtype=torch.bool),
+            shape=(N,),
+        )
+
+    # ------------------------------------------------------------------ reference
+    def _ref(self, t: torch.Tensor) -> dict[str, torch.Tensor]:
+        ref = self.bank.frame(self.seq, t)
+        tc = torch.minimum(t, self.bank.length[self.seq] - 1)
+        ref["root_pos"] = self.bank.root_pos[self.seq, tc]
+        ref["root_quat"] = self.bank.root_quat[self.seq, tc]
+        return {k: v.double() for k, v in ref.items()}
+
+    # ------------------------------------------------------------------ reset
+    def _reset_envs(self, ids: torch.Tensor) -> None:
+        """Reference state initialisation of envs ``ids``: a random sequence and start frame (training)."""
+        if len(ids) == 0:
+            return
+        g, K = self.generator, len(ids)
+        if self.cfg.training:
+            self.seq[ids] = torch.randint(self.bank.num_sequences, (K,), generator=g)
+            length = self.bank.length[self.seq[ids]]
+            self.t[ids] = (torch.rand(K, generator=g) * self.cfg.start_fraction * (length - 1)).long()
+        else:
+            self.seq[ids] = ids % self.bank.num_sequences
+            self.t[ids] = 0
+        self.steps[ids] = 0
+        s, t = self.seq[ids], self.t[ids]
+        m = self.scene.model
+        qpos = torch.as_tensor(m.qpos0).expand(K, -1).clone()
+        qvel = torch.zeros(K, m.nv, dtype=torch.float64)
+        root_pos = self.bank.init_root_pos[s, t].double()
+        root_quat = self.bank.init_root_quat[s, t].double()
+        q = self.bank.init_q[s, t].double()
+        if self.cfg.training and self.task.init_noise:
+            root_pos = root_pos + self.cfg.init_noise_pos * torch.randn(
+                root_pos.shape, generator=g, dtype=root_pos.dtype
+            )
+            axis = torch.randn(root_quat.shape[:-1] + (3,), generator=g, dtype=root_quat.dtype)
+            rv = (
+                torch.nn.functional.normalize(axis, dim=-1)
+                * math.radians(self.cfg.init_noise_rot_deg)
+                * torch.rand(root_quat.shape[:-1] + (1,), generator=g, dtype=root_quat.dtype)
+            )
+            root_quat = quat_mul(rotvec_to_quat(rv), root_quat)
+            q = q + self.cfg.init_noise_joint * torch.randn(q.shape, generator=g, dtype=q.dtype)
+        q = torch.maximum(torch.minimum(q, self.limits[..., 1]), self.limits[..., 0])
+        r = self.reader
+        qpos[:, r.qpos_root] = torch.cat([root_pos, root_quat], -1)
+        qpos[:, r.qpos_joints] = q
+        lin = self.bank.wrist_lin_vel[s, t].double()
+        ang = self.bank.wrist_ang_vel[s, t].double()
+        qvel[:, r.dof_root] = torch.cat([lin, quat_apply(quat_conj(root_quat), ang)], -1)
+        if self.num_objects:
+            opos, oquat = self.bank.obj_pos[s, t].double(), self.bank.obj_quat[s, t].double()
+            qpos[:, r.obj_qpos] = torch.cat([opos, oquat], -1)
+            olin, oang = self.bank.obj_lin_vel[s, t].double(), self.bank.obj_ang_vel[s, t].double()
+            qvel[:, r.obj_dof] = torch.cat([olin, quat_apply(quat_conj(oquat), oang)], -1)
+        self.joint_target[ids] = q
+        self.wrist_cmd[ids] = 0.0
+        self.no_contact[ids] = 0
+        self.backend.reset(ids, qpos, qvel)
+        self._write_ctrl(ids)
+        self.needs_reset[ids] = False
+        # body-point velocities start at the reference ones
+        points = r.points_at(self.backend, r.point_body, r.point_offset)
+        if self.prev_points is None:
+            self.prev_points = points.clone()
+        self.prev_points[ids] = points[ids] - self.bank.points_vel[s, t].double() * self.dt
+        self.state = r.read(self.backend, self.prev_points)
+        self.prev_points = self.state.points.clone()
+
+    def _write_ctrl(self, ids: torch.Tensor | None = None) -> None:
+        r = self.reader
+        ctrl = self.backend.ctrl
+        if ids is None:
+            ctrl[:, r.joint_act] = self.joint_target
+            ctrl[:, r.wrist_act] = self.wrist_cmd
+        else:
+            ctrl[ids[:, None, None], r.joint_act] = self.joint_target[ids]
+            ctrl[ids[:, None, None], r.wrist_act] = self.wrist_cmd[ids]
+
+    def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
+        if tensordict is not None and "_reset" in tensordict.keys():
+            mask = tensordict["_reset"].reshape(-1)
+        else:
+            mask = torch.ones(self.cfg.num_envs, dtype=torch.bool)
+        self._reset_envs((mask | self.needs_reset).nonzero().flatten())
+        out = self._output(obs=self._observations())
+        false = torch.zeros(self.cfg.num_envs, 1, dtype=torch.bool)
+        out.update({"done": false, "terminated": false.clone(), "truncated": false.clone()})
+        return out
+
+    # ------------------------------------------------------------------ step
+    def _apply_action(self, action: torch.Tensor) -> None:
+        N, H, n = self.cfg.num_envs, len(self.sides), self.n_joints
+        a = action.double().reshape(N, H, 6 + n)
+        lim = self.sim_cfg.wrist_ctrl_limit
+        wrist, joints = a[..., :6].clamp(-lim, lim), a[..., 6:].clamp(-1.0, 1.0)
+        lo, hi = self.limits[..., 0], self.limits[..., 1]
+        target = lo + (joints + 1.0) / 2.0 * (hi - lo)
+        self.joint_target = torch.minimum(
+            torch.maximum(self.alpha * target + (1 - self.alpha) * self.joint_target, lo), hi
+        )
+        self.wrist_cmd = self.alpha * wrist + (1 - self.alpha) * self.wrist_cmd
+        self._write_ctrl()
+
+    def _apply_curriculum(self) -> None:
+        if not self.task.ramp_physics:
+            return
+        c = self.curriculum
+        g = torch.tensor([0.0, 0.0, -9.81 * c.gravity_scale], dtype=torch.float64).expand(self.cfg.num_envs, 3)
+        self.backend.set_gravity(g)
+        self.obs_ctx.gravity = torch.full((self.cfg.num_envs,), 9.81 * c.gravity_scale, dtype=torch.float64)
+        if len(self.object_geoms):
+            f = (self.object_friction * c.friction_scale).expand(self.cfg.num_envs, -1)
+            self.backend.set_geom_friction(self.object_geoms, f)
+
+    def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
+        self._apply_curriculum()
+        self._apply_action(tensordict["action"])
+        diverged = self.backend.step(self.sim_cfg.substeps)
+        self.t += 1
+        self.steps += 1
+        self.curriculum.advance()
+        s = self.reader.read(self.backend, self.prev_points)
+        self.prev_points = s.points.clone()
+        self.state = s
+        ref = self._ref(self.t)
+        terms = self._rewards(s, ref)
+        reward = torch.stack(list(terms.values())).sum(0)
+        fails = self._terminations(s, ref)
+        failed = torch.zeros(self.cfg.num_envs, dtype=torch.bool)
+        for f in fails.values():
+            failed |= f
+        failed &= self.steps >= (self.cfg.check_after if self.cfg.check_after is not None else self.task.check_after)
+        terminated = failed | diverged
+        truncated = (self.t >= self.bank.length[self.seq] - 1) & ~terminated
+        success = truncated | ((self.t >= self.bank.length[self.seq] - 1 - self.cfg.success_margin) & ~terminated)
+        if diverged.any():
+            self.diverged_total += int(diverged.sum())
+            reward = torch.where(diverged, torch.zeros_like(reward), reward)
+            terms = {k: torch.where(diverged, torch.zeros_like(v), v) for k, v in terms.items()}
+        done = terminated | truncated
+        self.needs_reset |= done
+        obs = self._observations()
+        if diverged.any():  # the state of a diverged env is garbage until its reset: keep it out of the batch
+            obs = {k: torch.where(diverged[:, None], torch.zeros_like(v), v) for k, v in obs.items()}
+        out = self._output(obs, terms, success, diverged, fails)
+        out.update(
+            {
+                "reward": reward.float()[:, None],
+                "done": done[:, None],
+                "terminated": terminated[:, None],
+                "truncated": truncated[:, None],
+            }
+        )
+        return out
+
+    def _rewards(self, s: SimState, ref: dict) -> dict[str, torch.Tensor]:
+        p = self.reward_params
+        terms = {name: fn(s, ref, p) for name, fn in self.task.rewards.items()}
+        terms.update(fingers(s, ref, p))
+        return {k: torch.nan_to_num(v, nan=0.0) for k, v in terms.items()}
+
+    def _terminations(self, s: SimState, ref: dict) -> dict[str, torch.Tensor]:
+        touching = s.contact_force.norm(dim=-1) > 1e-6
+        self.no_contact = torch.where(touching, torch.zeros_like(self.no_contact), self.no_contact + 1)
+        p = TerminationParams(
+            self.curriculum.scale, self.group_threshold, self.reward_params, self.cfg.terminations, self.no_contact
+        )
+        return {name: fn(s, ref, p) for name, fn in self.task.terminations.items()}
+
+    def _observations(self) -> dict[str, torch.Tensor]:
+        ref = self._ref(self.t + 1)
+        return {
+            k: torch.nan_to_num(fn(self.state, ref, self.obs_ctx)).float() for k, fn in self.task.observations.items()
+        }
+
+    def _output(self, obs, terms=None, success=None, diverged=None, fails=None) -> TensorDict:
+        N = self.cfg.num_envs
+        zeros = torch.zeros(N, 1, dtype=torch.bool)
+        term_names = list(self.task.rewards) + list(self.reward_params.group_names)
+        terms = terms or {k: torch.zeros(N) for k in term_names}
+        info = {
+            "success": zeros if success is None else success[:, None],
+            "diverged": zeros if diverged is None else diverged[:, None],
+            "frame": self.t[:, None].clone(),
+            "sequence": self.seq[:, None].clone(),
+        }
+        for k in self.task.terminations:
+            info[f"fail_{k}"] = zeros if fails is None else fails[k][:, None]
+        return TensorDict(
+            {
+                "observation": TensorDict(obs, batch_size=[N]),
+                "reward_terms": TensorDict({k: v.float()[:, None] for k, v in terms.items()}, batch_size=[N]),
+                "info": TensorDict(info, batch_size=[N]),
+            },
+            batch_size=[N],
+        )
+
+    def _set_seed(self, seed: int | None) -> None:
+        self.generator.manual_seed(int(seed) if seed is not None else 0)
