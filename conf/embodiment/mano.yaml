@@ -5,11 +5,14 @@ defaults:
 
 name: mano
 description: articulated MANO hand, mean shape, 22 joints (fingers 1y 1z 2 3; thumb 1x 1y 1z 2y 2z 3)
+# the (shifted) human wrist keypoint sits 25% of wrist->middle MCP behind the MANO root joint
 right:
   urdf: embodiments/mano/right.urdf
+  wrist_translation: [0.023665, 0.00037, 0.000839]
 left:
   urdf: embodiments/mano/left.urdf
   mirror_offsets: x   # the left hand is the right one mirrored in x
+  wrist_translation: [-0.023665, 0.00037, 0.000839]
 root_body: wrist
 joints: [index_1y, index_1z, index_2, index_3, middle_1y, middle_1z, middle_2, middle_3,
          ring_1y, ring_1z, ring_2, ring_3, pinky_1y, pinky_1z, pinky_2, pinky_3,

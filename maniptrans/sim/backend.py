@@ -15,6 +15,8 @@ import torch
 
 #: |qvel| above this (m/s or rad/s) counts as divergence
 MAX_QVEL = 1e4
+#: simulation time given at a reset (s): MuJoCo's own reset after a bad state sets time to 0, which is then seen
+TIME_ORIGIN = 1.0
 
 
 class SimBackend(ABC):
@@ -88,7 +90,7 @@ class SimBackend(ABC):
 
     @abstractmethod
     def reset(self, ids: torch.Tensor, qpos: torch.Tensor, qvel: torch.Tensor) -> None:
-        """Set simulations ``ids`` ``(K,)`` to ``qpos`` ``(K, nq)``, ``qvel`` ``(K, nv)`` at time zero.
+        """Set simulations ``ids`` ``(K,)`` to ``qpos`` ``(K, nq)``, ``qvel`` ``(K, nv)`` at ``TIME_ORIGIN``.
 
         Derived quantities (positions, sensors) are recomputed.
         """
@@ -107,12 +109,13 @@ class SimBackend(ABC):
         """Per-simulation sliding friction ``(N, G)`` of geoms ``geom_ids`` ``(G,)``."""
 
     # ------------------------------------------------------------------ helpers shared by backends
-    def _diverged(self, time_before: torch.Tensor, dt: float) -> torch.Tensor:
+    def _diverged(self, time_before: torch.Tensor, nsub: int) -> torch.Tensor:
         """Divergence test after a step.
 
         Non-finite or huge state, or MuJoCo having reset the simulation (its time fell instead of advancing).
         """
         bad_state = ~torch.isfinite(self.qpos).all(-1) | ~torch.isfinite(self.qvel).all(-1)
         huge = self.qvel.abs().amax(-1) > MAX_QVEL
-        was_reset = self.time < time_before + 0.5 * dt
+        dt = self.model.opt.timestep
+        was_reset = self.time < time_before + (nsub - 0.5) * dt  # MuJoCo reset it mid-call (bad state)
         return bad_state | huge | was_reset

@@ -9,7 +9,7 @@ import mujoco.batch
 import numpy as np
 import torch
 
-from maniptrans.sim.backend import SimBackend
+from maniptrans.sim.backend import TIME_ORIGIN, SimBackend
 
 
 class CPUBackend(SimBackend):
@@ -59,7 +59,7 @@ class CPUBackend(SimBackend):
             self.batch.step(nstep=nsub, stage=mujoco.mjtStage.mjSTAGE_VEL)
         except mujoco.batch.SimulationError as e:
             failed[torch.as_tensor(np.asarray(e.ids), dtype=torch.long)] = True
-        return failed | self._diverged(before, self.model.opt.timestep * nsub * 0.999)
+        return failed | self._diverged(before, nsub)
 
     def reset(self, ids: torch.Tensor, qpos: torch.Tensor, qvel: torch.Tensor) -> None:
         """See :meth:`SimBackend.reset`."""
@@ -69,6 +69,7 @@ class CPUBackend(SimBackend):
         self.batch.reset(idx, stage=mujoco.mjtStage.mjSTAGE_NONE)
         self.qpos[ids] = qpos.to(self.qpos)
         self.qvel[ids] = qvel.to(self.qvel)
+        self.time[ids] = TIME_ORIGIN
         self.batch.forward(idx, stage=mujoco.mjtStage.mjSTAGE_VEL)
 
     def forward(self) -> None:

@@ -1,0 +1,80 @@
+"""Every embodiment x single/bimanual x imitator/residual: the TorchRL env contract and its behaviour."""
+
+import pytest
+import torch
+from torchrl.envs.utils import check_env_specs
+
+from maniptrans.config import EnvConfig, SimConfig
+from maniptrans.embodiments import list_embodiments, load_embodiment
+from maniptrans.envs.tracking import TrackingEnv
+from tests.sequences import fk_sequence
+
+EMBODIMENTS = sorted(list_embodiments())
+SIDES = {"single": ("right",), "bimanual": ("right", "left")}
+
+
+def make_env(name, sides, task, num_envs=4, **cfg):
+    seq = fk_sequence(sides, T=30, with_object=True)
+    return TrackingEnv(load_embodiment(name), [seq], EnvConfig(task=task, num_envs=num_envs, **cfg), SimConfig())
+
+
+@pytest.mark.parametrize("name", EMBODIMENTS)
+@pytest.mark.parametrize("hands", sorted(SIDES))
+@pytest.mark.parametrize("task", ["imitator", "residual"])
+def test_check_env_specs(name, hands, task):
+    env = make_env(name, SIDES[hands], task)
+    check_env_specs(env, seed=0)
+    td = env.rollout(5, break_when_any_done=False)
+    assert td["next", "reward"].shape == (4, 5, 1) and torch.isfinite(td["next", "reward"]).all()
+    n = env.embodiment.hand("right").num_joints
+    assert env.action_spec.shape[-1] == len(SIDES[hands]) * (6 + n)
+    assert ("next", "reward_terms", "thumb_tip") in td.keys(True)
+    assert (("next", "reward_terms", "object_pos") in td.keys(True)) == (task == "residual")
+
+
+def test_diverging_env_is_reset_and_counted():
+    env = make_env("mano", ("right",), "imitator", num_envs=6)
+    td = env.reset()
+    td["action"] = torch.zeros(6, env.action_dim)
+    env.backend.qpos[3, 0] = float("nan")  # blow up env 3
+    out = env.step(td)["next"]
+    assert out["info", "diverged"].squeeze(-1).tolist() == [False, False, False, True, False, False]
+    assert out["terminated"][3] and not out["done"][[0, 1, 2, 4, 5]].any()
+    assert torch.isfinite(out["reward"]).all() and all(torch.isfinite(v).all() for v in out["observation"].values())
+    assert env.diverged_total == 1
+    td = env.reset(out.select("done").update({"_reset": out["done"]}))
+    assert torch.isfinite(env.backend.qpos).all()
+    td["action"] = torch.zeros(6, env.action_dim)
+    out = env.step(td)["next"]
+    assert not out["info", "diverged"].any() and torch.isfinite(out["reward"]).all()
+
+
+def test_holding_a_reachable_still_pose_earns_nearly_full_finger_reward():
+    """A still reference made by the hand's own FK, initialised on it, with actions that hold the pose."""
+    seq, init = fk_sequence(("right",), T=30, still=True, return_init=True)
+    env = TrackingEnv(load_embodiment("mano"), [seq], EnvConfig(num_envs=2, training=False), SimConfig(), inits=[init])
+    env.reset()
+    lo, hi = env.limits[..., 0], env.limits[..., 1]
+    hold = (
+        torch.cat([torch.zeros(2, 1, 6, dtype=torch.float64), 2 * (env.joint_target - lo) / (hi - lo) - 1], -1)
+        .reshape(2, -1)
+        .float()
+    )
+    td = env.reset()
+    for _ in range(10):
+        td["action"] = hold
+        td = env.step(td)["next"]
+    terms = td["reward_terms"]
+    for g, w in (("thumb_tip", 0.9), ("index_tip", 0.8), ("level_1", 0.5)):
+        assert terms[g].min() > 0.8 * w, (g, terms[g])
+    assert not td["done"].any()
+
+
+def test_residual_curriculum_ramps_gravity():
+    env = make_env("inspire", ("right",), "residual", num_envs=2)
+    td = env.reset()
+    for _ in range(3):
+        td["action"] = torch.zeros(2, env.action_dim)
+        td = env.step(td)["next"]
+    g = env.backend._gravity
+    assert g is not None and abs(g[0, 2]) < 9.81 * 0.01  # gravity starts near zero in residual training

@@ -1,0 +1,204 @@
+"""Reward, termination, observation and curriculum terms on hand-made states with known answers."""
+
+import math
+
+import pytest
+import torch
+
+from maniptrans.config import CurriculumConfig, TerminationConfig
+from maniptrans.envs import rewards as R
+from maniptrans.envs import terminations as X
+from maniptrans.envs.curriculum import Curriculum
+from maniptrans.envs.observations import ObsContext, hand_target, object_target, proprioception
+from maniptrans.envs.state import SimState
+
+N, H, P, n = 3, 1, 4, 5
+GROUPS = ["thumb_tip", "index_tip", "level_1"]
+
+
+def full(value):
+    return torch.full((N,), value, dtype=torch.float64)
+
+
+def params():
+    # points: 0 = thumb tip, 1 = index tip, 2 and 3 = level-1 joints
+    mask = torch.tensor([[1.0, 0, 0, 0], [0, 1.0, 0, 0], [0, 0, 1.0, 1.0]], dtype=torch.float64)
+    terms = {
+        k: tuple(v)
+        for k, v in {
+            "wrist_pos": (0.1, 40.0),
+            "wrist_rot": (0.6, 1.0),
+            "wrist_vel": (0.1, 1.0),
+            "wrist_ang_vel": (0.05, 1.0),
+            "joints_vel": (0.1, 1.0),
+            "power": (0.5, 10.0),
+            "wrist_power": (0.5, 2.0),
+            "object_pos": (5.0, 80.0),
+            "object_rot": (1.0, 3.0),
+            "object_vel": (0.1, 1.0),
+            "object_ang_vel": (0.1, 1.0),
+            "contact": (1.0, 1.0),
+        }.items()
+    }
+    return R.RewardParams(
+        terms,
+        mask,
+        torch.tensor([0.9, 0.8, 0.5], dtype=torch.float64),
+        torch.tensor([100.0, 90.0, 50.0], dtype=torch.float64),
+        GROUPS,
+    )
+
+
+def state(**kw):
+    z = lambda *s: torch.zeros(*s, dtype=torch.float64)  # noqa: E731
+    quat = z(N, H, 4)
+    quat[..., 0] = 1
+    oq = z(N, 1, 4)
+    oq[..., 0] = 1
+    s = SimState(
+        root_pos=z(N, H, 3),
+        root_quat=quat,
+        root_lin_vel=z(N, H, 3),
+        root_ang_vel=z(N, H, 3),
+        q=z(N, H, n),
+        dq=z(N, H, n),
+        points=z(N, H, P, 3),
+        points_vel=z(N, H, P, 3),
+        tips=z(N, H, 5, 3),
+        joint_torque=z(N, H, n),
+        wrist_force=z(N, H, 3),
+        wrist_torque=z(N, H, 3),
+        contact_force=z(N, H, 5, 3),
+        obj_pos=z(N, 1, 3),
+        obj_quat=oq,
+        obj_lin_vel=z(N, 1, 3),
+        obj_ang_vel=z(N, 1, 3),
+        obj_com=z(N, 1, 3),
+        obj_mass=torch.tensor([0.1], dtype=torch.float64),
+    )
+    for k, v in kw.items():
+        setattr(s, k, v)
+    return s
+
+
+def reference():
+    s = state()
+    return {
+        "root_pos": s.root_pos.clone(),
+        "root_quat": s.root_quat.clone(),
+        "wrist_lin_vel": s.root_lin_vel.clone(),
+        "wrist_ang_vel": s.root_ang_vel.clone(),
+        "points": s.points.clone(),
+        "points_vel": s.points_vel.clone(),
+        "tip_dist": torch.full((N, H, 5), 0.1, dtype=torch.float64),
+        "obj_pos": s.obj_pos.clone(),
+        "obj_quat": s.obj_quat.clone(),
+        "obj_lin_vel": s.obj_lin_vel.clone(),
+        "obj_ang_vel": s.obj_ang_vel.clone(),
+    }
+
+
+def test_one_cm_thumb_offset_gives_09_exp_minus_1():
+    pts = torch.zeros(N, H, P, 3, dtype=torch.float64)
+    pts[:, :, 0, 2] = 0.01
+    terms = R.fingers(state(points=pts), reference(), params())
+    assert torch.allclose(terms["thumb_tip"], full(0.9 * math.exp(-1)))
+    assert torch.allclose(terms["index_tip"], full(0.8))  # untouched groups get their full weight
+
+
+def test_level_group_uses_mean_distance():
+    pts = torch.zeros(N, H, P, 3, dtype=torch.float64)
+    pts[:, :, 2, 0] = 0.02  # one of the two level-1 points 2 cm off -> mean 1 cm
+    assert torch.allclose(R.fingers(state(points=pts), reference(), params())["level_1"], full(0.5 * math.exp(-0.5)))
+
+
+def test_wrist_terms():
+    s = state(root_pos=torch.tensor([0.0, 0.0, 0.025], dtype=torch.float64).expand(N, H, 3).clone())
+    assert torch.allclose(R.wrist_pos(s, reference(), params()), full(0.1 * math.exp(-1)))
+    angle = 0.3
+    quat = torch.tensor([math.cos(angle / 2), math.sin(angle / 2), 0, 0], dtype=torch.float64).expand(N, H, 4)
+    assert torch.allclose(
+        R.wrist_rot(state(root_quat=quat.clone()), reference(), params()), full(0.6 * math.exp(-angle))
+    )
+    v = torch.tensor([0.3, 0.0, 0.0], dtype=torch.float64).expand(N, H, 3).clone()
+    assert torch.allclose(R.wrist_vel(state(root_lin_vel=v), reference(), params()), full(0.1 * math.exp(-0.1)))
+
+
+def test_power_terms():
+    tau = torch.full((N, H, n), 0.5, dtype=torch.float64)
+    dq = torch.full((N, H, n), 0.2, dtype=torch.float64)
+    assert torch.allclose(
+        R.power(state(joint_torque=tau, dq=dq), reference(), params()), full(0.5 * math.exp(-10 * 0.5))
+    )
+    f = torch.tensor([2.0, 0, 0], dtype=torch.float64).expand(N, H, 3).clone()
+    v = torch.tensor([0.1, 0, 0], dtype=torch.float64).expand(N, H, 3).clone()
+    assert torch.allclose(
+        R.wrist_power(state(wrist_force=f, root_lin_vel=v), reference(), params()), full(0.5 * math.exp(-2 * 0.2))
+    )
+
+
+def test_object_and_contact_terms():
+    s = state(obj_pos=torch.tensor([0.01, 0, 0], dtype=torch.float64).expand(N, 1, 3).clone())
+    assert torch.allclose(R.object_pos(s, reference(), params()), full(5 * math.exp(-0.8)))
+    ref = reference()
+    ref["tip_dist"] = torch.tensor([0.0, 0.025, 0.05, 0.0, 0.0], dtype=torch.float64).expand(N, H, 5).clone()
+    force = torch.zeros(N, H, 5, 3, dtype=torch.float64)
+    force[..., 0, 2] = 2.0  # thumb: w = 1
+    force[..., 1, 2] = 4.0  # index: w = 0.5
+    force[..., 2, 2] = 9.0  # middle: the reference tip is 5 cm away, w = 0
+    assert torch.allclose(R.contact(state(contact_force=force), ref, params()), full(math.exp(-1 / (2.0 + 2.0 + 1e-5))))
+    assert torch.allclose(
+        R.contact_weights(torch.tensor([0.0, 0.02, 0.025, 0.03, 0.04])),
+        torch.tensor([1.0, 1.0, 0.5, 0.0, 0.0]),
+        atol=1e-6,
+    )
+
+
+def tparams(scale=0.7, no_contact=None):
+    return X.TerminationParams(
+        scale, torch.tensor([0.04, 0.045, 0.07], dtype=torch.float64), params(), TerminationConfig(), no_contact
+    )
+
+
+def test_hand_failure_threshold_and_curriculum_scale():
+    pts = torch.zeros(N, H, P, 3, dtype=torch.float64)
+    pts[0, :, 0, 0] = 0.039  # thumb just inside 4 cm
+    pts[1, :, 0, 0] = 0.041  # just outside
+    pts[2, :, 0, 0] = 0.05  # outside at s = 0.7, inside at s = 1 (limit 5.71 cm)
+    s = state(points=pts)
+    assert X.hand_failure(s, reference(), tparams(0.7)).tolist() == [False, True, True]
+    assert X.hand_failure(s, reference(), tparams(1.0)).tolist() == [False, False, False]
+
+
+def test_object_contact_and_sanity_failures():
+    s = state(obj_pos=torch.tensor([[0.0, 0, 0], [0.019, 0, 0], [0.021, 0, 0]], dtype=torch.float64)[:, None])
+    assert X.object_failure(s, reference(), tparams()).tolist() == [False, False, True]
+    ref = reference()
+    ref["tip_dist"][:, :, 0] = torch.tensor([0.001, 0.001, 0.02], dtype=torch.float64)[:, None]
+    no_contact = torch.zeros(N, H, 5, dtype=torch.long)
+    no_contact[:, :, 0] = torch.tensor([3, 2, 10])[:, None]
+    assert X.contact_failure(state(), ref, tparams(no_contact=no_contact)).tolist() == [True, False, False]
+    v = torch.zeros(N, H, 3, dtype=torch.float64)
+    v[1, 0, 0] = 101.0
+    assert X.sanity_failure(state(root_lin_vel=v), reference(), tparams()).tolist() == [False, True, False]
+
+
+def test_curriculum_schedules():
+    c = Curriculum(CurriculumConfig(), threshold_frames=3200, ramp=True, training=True)
+    assert c.scale == pytest.approx(1.0) and c.gravity_scale == 0.0 and c.friction_scale == 3.0
+    c.advance(960)
+    assert c.gravity_scale == pytest.approx(0.5) and c.friction_scale == pytest.approx(2.0)
+    c.advance(10**6)
+    assert c.scale == pytest.approx(0.7) and c.gravity_scale == 1.0 and c.friction_scale == 1.0
+    assert Curriculum(CurriculumConfig(), 3200, ramp=True, training=False).scale == 0.7
+
+
+def test_observation_deltas_and_sizes():
+    s, ref = state(), reference()
+    ref["root_pos"][:] = torch.tensor([0.1, 0.2, 0.3], dtype=torch.float64)
+    target = hand_target(s, ref, ObsContext())
+    assert target.shape == (N, H * (23 + 9 * P))
+    assert torch.allclose(target[:, :3], torch.tensor([0.1, 0.2, 0.3], dtype=torch.float64))
+    assert proprioception(s, ref, ObsContext()).shape == (N, H * (3 * n + 13))
+    bps = torch.ones(1, 128, dtype=torch.float64)
+    assert object_target(s, ref, ObsContext(bps=bps)).shape == (N, 23 + 128 + H * (P + 5))
