@@ -6,6 +6,9 @@ defaults:
   - stage: view
   - sim: cpu
   - data: npz
+  - algo: ppo_cpu
+  - collector: sync
+  - logger: tensorboard
   - _self_
 
 seed: 0

@@ -101,6 +101,116 @@ def data_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     return {"output_dir": str(out_dir), "sequences": rows}
 
 
+def _env_inits(emb, seqs, sides):
+    """Initial robot states per sequence from retargeting when available, else the wrist alignment."""
+    try:
+        from maniptrans.retarget import retarget_inits
+    except ImportError:
+        return None
+    return retarget_inits(emb, seqs, sides)
+
+
+def _single_side(seq, side: str):
+    """The sequence's ``side`` hand alone (mirroring the other hand when it lacks one); objects dropped."""
+    from maniptrans.data.preprocess import mirror
+    from maniptrans.data.schema import make_sequence
+
+    if side not in seq.sides:
+        seq = mirror(seq)
+    return make_sequence(
+        {side: seq.hands[side]}, name=seq.name, fps=seq.fps, source=seq.source, description=seq.description
+    )
+
+
+@register_stage("imitator")
+def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
+    """Train one imitator (stage 1) for ``stage.side`` on the hands of ``cfg.data``."""
+    from maniptrans.data.loaders import load_data
+    from maniptrans.envs.tracking import TrackingEnv
+    from maniptrans.rl.train import build_imitator_policy, train
+
+    emb = load_embodiment_from_cfg(cfg)
+    side = cfg.stage.side
+    seqs = [_single_side(s, side) for s in load_data(cfg.data)]
+    if not seqs:
+        raise ValueError(f"data '{cfg.data.name}' gave no sequences for the imitator")
+    held_out = seqs[-max(1, len(seqs) // 10) :] if len(seqs) > 1 else seqs
+    train_seqs = [s for s in seqs if s not in held_out] or seqs
+    env = TrackingEnv(emb, train_seqs, cfg.stage.env, cfg.sim, [side], _env_inits(emb, train_seqs, [side]), cfg.objects)
+    policy = build_imitator_policy(env, cfg.algo.network)
+    eval_cfg = OmegaConf.merge(cfg.stage.env, {"training": False, "num_envs": len(held_out)})
+
+    def eval_env():
+        return TrackingEnv(emb, held_out, eval_cfg, cfg.sim, [side], _env_inits(emb, held_out, [side]), cfg.objects)
+
+    meta = {"task": "imitator", "embodiment": emb.name, "side": side, "sequences": [s.name for s in train_seqs]}
+    result = train(
+        env,
+        policy,
+        cfg.algo,
+        cfg.collector,
+        cfg.logger,
+        cfg.stage,
+        run_dir,
+        meta,
+        OmegaConf.to_container(cfg, resolve=True),
+        eval_env,
+    )
+    print(
+        f"imitator ({emb.name}, {side}): {result['frames']} frames in {result['wall_s']} s, "
+        f"held-out E_j {result['eval']['E_j_cm']:.2f} cm, E_ft {result['eval']['E_ft_cm']:.2f} cm; "
+        f"checkpoint {result['checkpoint']}"
+    )
+    return result
+
+
+@register_stage("residual")
+def residual_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
+    """Train a residual policy (stage 2) on one sequence of ``cfg.data`` on top of frozen imitators."""
+    from maniptrans.data.loaders import load_data
+    from maniptrans.envs.tracking import TrackingEnv
+    from maniptrans.rl.train import build_residual_policy, train
+
+    emb = load_embodiment_from_cfg(cfg)
+    seqs = load_data(cfg.data)
+    wanted = cfg.stage.sequence
+    chosen = [s for s in seqs if (s.name == wanted if wanted else s.object_names)]
+    if not chosen:
+        names = [s.name for s in seqs]
+        raise ValueError(
+            f"stage.sequence={wanted!r}: no such sequence with objects in data '{cfg.data.name}' (available: {names})"
+        )
+    seq = chosen[0]
+    inits = _env_inits(emb, [seq], seq.sides)
+    env = TrackingEnv(emb, [seq], cfg.stage.env, cfg.sim, seq.sides, inits, cfg.objects)
+    paths = {"right": cfg.stage.imitator_ckpt.right, "left": cfg.stage.imitator_ckpt.left}
+    policy = build_residual_policy(env, cfg.algo.network, paths)
+    algo = OmegaConf.merge(cfg.algo, {"warmup_epochs": max(cfg.algo.warmup_epochs, cfg.stage.warmup_epochs)})
+    eval_cfg = OmegaConf.merge(cfg.stage.env, {"training": False, "num_envs": 1})
+
+    def eval_env():
+        return TrackingEnv(emb, [seq], eval_cfg, cfg.sim, seq.sides, inits, cfg.objects)
+
+    meta = {"task": "residual", "embodiment": emb.name, "sides": seq.sides, "sequence": seq.name, "imitators": paths}
+    result = train(
+        env,
+        policy,
+        algo,
+        cfg.collector,
+        cfg.logger,
+        cfg.stage,
+        run_dir,
+        meta,
+        OmegaConf.to_container(cfg, resolve=True),
+        eval_env,
+    )
+    print(
+        f"residual ({emb.name}, {seq.name}): {result['frames']} frames in {result['wall_s']} s, "
+        f"eval success {result['eval']['success_rate']:.2f}; checkpoint {result['checkpoint']}"
+    )
+    return result
+
+
 def run(cfg: DictConfig) -> dict[str, Any]:
     """Run the stage ``cfg.stage.name``: save the resolved config, run, save ``result.json``."""
     from hydra.core.hydra_config import HydraConfig

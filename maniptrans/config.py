@@ -360,7 +360,7 @@ class EnvConfig:
     curriculum: CurriculumConfig = field(default_factory=CurriculumConfig)
 
 
-# --------------------------------------------------------------------------------------------- stages
+# --------------------------------------------------------------------------------------------- training
 @dataclass
 class StageConfig:
     """Fields every stage has."""
@@ -368,6 +368,105 @@ class StageConfig:
     name: str = MISSING
 
 
+@dataclass
+class NetworkConfig:
+    """Actor/critic sizes: encoder (SiLU) then trunk (ELU); the paper's: encoder 3 x 512 -> 256, trunk 512, 128,
+    64 after it (about 1M parameters)."""
+
+    encoder: list[int] = field(default_factory=lambda: [512, 512, 512, 256])
+    trunk: list[int] = field(default_factory=lambda: [512, 128, 64])
+    log_std_init: float = 0.0
+
+
+@dataclass
+class AlgoConfig:
+    """PPO (REFERENCE.md section 7). ``loss`` and ``advantage`` are instantiated with Hydra (TorchRL classes);
+    the networks are injected at run time."""
+
+    name: str = "ppo"
+    horizon: int = 32  # frames per env per iteration
+    minibatch_size: int = 1024
+    epochs: int = 5
+    lr: float = 5e-4
+    kl_target: float = 0.008
+    lr_factor: float = 1.5
+    lr_min: float = 1e-6
+    lr_max: float = 1e-2
+    warmup_epochs: int = 0  # linear learning-rate warm-up (iterations); the residual stage uses 10
+    warmup_lr_start: float = 1e-6
+    max_grad_norm: float = 1.0
+    bounds_loss_coeff: float = 1e-4
+    early_stop_slope: float | None = 1e-4  # stop when the reward's slope over 8, 32 and 64 iterations is below
+    network: NetworkConfig = field(default_factory=NetworkConfig)
+    loss: Any = field(default_factory=lambda: {
+        "_target_": "torchrl.objectives.ClipPPOLoss", "_partial_": True, "clip_epsilon": 0.2,
+        "entropy_bonus": False, "critic_coeff": 2.0, "loss_critic_type": "l2", "clip_value": True,
+        "normalize_advantage": True,
+    })
+    advantage: Any = field(default_factory=lambda: {
+        "_target_": "torchrl.objectives.value.GAE", "_partial_": True, "gamma": 0.99, "lmbda": 0.95,
+        "average_gae": False,
+    })
+
+
+@dataclass
+class CollectorConfig:
+    """A TorchRL collector, instantiated with Hydra (env, policy and frames per batch injected)."""
+
+    name: str = "sync"
+    collector: Any = field(default_factory=lambda: {
+        "_target_": "torchrl.collectors.Collector", "_partial_": True, "auto_register_policy_transforms": False,
+    })
+
+
+@dataclass
+class LoggerConfig:
+    """TensorBoard logging and the progress bar."""
+
+    name: str = "tensorboard"
+    log_every: int = 1  # iterations
+    progress: bool = True
+
+
+@dataclass
+class ImitatorCheckpoints:
+    """Frozen imitator checkpoints per side for the residual stage."""
+
+    right: str | None = None
+    left: str | None = None
+
+
+@dataclass
+class TrainStageConfig(StageConfig):
+    """Common to the training stages."""
+
+    total_frames: int = 200_000
+    checkpoint_every: int = 20  # iterations
+    resume: bool = False  # continue from the latest checkpoint in ``checkpoint_dir``
+    checkpoint_dir: str = "checkpoints"  # relative to the run directory, or absolute
+    env: EnvConfig = field(default_factory=EnvConfig)
+    eval_episodes: int = 4
+
+
+@dataclass
+class ImitatorStageConfig(TrainStageConfig):
+    """``stage=imitator``: train one imitator for ``side`` on hand-only data (mirrored data feed both sides)."""
+
+    name: str = "imitator"
+    side: str = "right"
+
+
+@dataclass
+class ResidualStageConfig(TrainStageConfig):
+    """``stage=residual``: train a residual policy on top of frozen imitators, per sequence."""
+
+    name: str = "residual"
+    imitator_ckpt: ImitatorCheckpoints = field(default_factory=ImitatorCheckpoints)
+    sequence: str | None = None  # name of the sequence in ``data`` to train on (default: the first with objects)
+    warmup_epochs: int = 10  # linear learning-rate warm-up from 1e-6 (iterations)
+
+
+# --------------------------------------------------------------------------------------------- stages
 @dataclass
 class InfoStageConfig(StageConfig):
     """``stage=info``: print the embodiment."""
@@ -417,6 +516,9 @@ class AppConfig:
     sim: SimConfig = MISSING
     data: Any = MISSING
     objects: ObjectsConfig = field(default_factory=ObjectsConfig)
+    algo: AlgoConfig = MISSING
+    collector: CollectorConfig = MISSING
+    logger: LoggerConfig = MISSING
     stage: Any = MISSING
     seed: int = 0
 
@@ -440,6 +542,11 @@ def register_configs() -> None:
     cs.store(group="stage", name="info_schema", node=InfoStageConfig)
     cs.store(group="stage", name="view_schema", node=ViewStageConfig)
     cs.store(group="stage", name="data_schema", node=DataStageConfig)
+    cs.store(group="stage", name="imitator_schema", node=ImitatorStageConfig)
+    cs.store(group="stage", name="residual_schema", node=ResidualStageConfig)
+    cs.store(group="algo", name="algo_schema", node=AlgoConfig)
+    cs.store(group="collector", name="collector_schema", node=CollectorConfig)
+    cs.store(group="logger", name="logger_schema", node=LoggerConfig)
     for name, node in DATA_SCHEMAS.items():
         cs.store(group="data", name=f"{name}_schema", node=node)
     if not OmegaConf.has_resolver("maniptrans_root"):

@@ -188,6 +188,8 @@ class TrackingEnv(EnvBase):
                 success=Categorical(2, shape=(N, 1), dtype=torch.bool),
                 diverged=Categorical(2, shape=(N, 1), dtype=torch.bool),
                 frame=Unbounded(shape=(N, 1), dtype=torch.int64),
+                joint_error=Unbounded(shape=(N, 1), dtype=torch.float32),
+                tip_error=Unbounded(shape=(N, 1), dtype=torch.float32),
                 sequence=Unbounded(shape=(N, 1), dtype=torch.int64),
                 **{f"fail_{k}": Categorical(2, shape=(N, 1), dtype=torch.bool) for k in self.task.terminations},
                 shape=(N,),
@@ -305,14 +307,21 @@ class TrackingEnv(EnvBase):
         self._write_ctrl()
 
     def _apply_curriculum(self) -> None:
+        """Gravity and object friction of the residual curriculum, updated in steps of 1/64 of their range
+        (each gravity update re-derives the model constants of every simulation)."""
         if not self.task.ramp_physics:
             return
         c = self.curriculum
-        g = torch.tensor([0.0, 0.0, -9.81 * c.gravity_scale], dtype=torch.float64).expand(self.cfg.num_envs, 3)
+        scales = (round(c.gravity_scale * 64) / 64, round(c.friction_scale * 64) / 64)
+        if scales == getattr(self, "_applied_scales", None):
+            return
+        self._applied_scales = scales
+        gravity, friction = scales
+        g = torch.tensor([0.0, 0.0, -9.81 * gravity], dtype=torch.float64).expand(self.cfg.num_envs, 3)
         self.backend.set_gravity(g)
-        self.obs_ctx.gravity = torch.full((self.cfg.num_envs,), 9.81 * c.gravity_scale, dtype=torch.float64)
+        self.obs_ctx.gravity = torch.full((self.cfg.num_envs,), 9.81 * gravity, dtype=torch.float64)
         if len(self.object_geoms):
-            f = (self.object_friction * c.friction_scale).expand(self.cfg.num_envs, -1)
+            f = (self.object_friction * friction).expand(self.cfg.num_envs, -1)
             self.backend.set_geom_friction(self.object_geoms, f)
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
@@ -381,11 +390,16 @@ class TrackingEnv(EnvBase):
         zeros = torch.zeros(N, 1, dtype=torch.bool)
         term_names = list(self.task.rewards) + list(self.reward_params.group_names)
         terms = terms or {k: torch.zeros(N) for k in term_names}
+        ref = self._ref(self.t)  # tracking errors (m) at the current frame, for logging and metrics
+        joint_err = (self.state.points - ref["points"]).norm(dim=-1).mean((-1, -2))
+        tip_err = (self.state.tips - ref["tips"]).norm(dim=-1).mean((-1, -2))
         info = {
             "success": zeros if success is None else success[:, None],
             "diverged": zeros if diverged is None else diverged[:, None],
             "frame": self.t[:, None].clone(),
             "sequence": self.seq[:, None].clone(),
+            "joint_error": torch.nan_to_num(joint_err, nan=1.0).float()[:, None],
+            "tip_error": torch.nan_to_num(tip_err, nan=1.0).float()[:, None],
         }
         for k in self.task.terminations:
             info[f"fail_{k}"] = zeros if fails is None else fails[k][:, None]

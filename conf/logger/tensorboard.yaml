@@ -1,0 +1,4 @@
+# TensorBoard scalars in the run directory (tensorboard --logdir outputs) and a progress bar.
+defaults:
+  - logger_schema
+  - _self_

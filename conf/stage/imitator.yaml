@@ -1,0 +1,8 @@
+# Stage 1: train a hand-trajectory imitator on hand-only data (e.g. data=hand_only).
+defaults:
+  - imitator_schema
+  - _self_
+
+env:
+  task: imitator
+  num_envs: 256

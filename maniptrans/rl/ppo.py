@@ -1,0 +1,202 @@
+"""PPO training loop, shaped like TorchRL's PPO example: collect, estimate advantages, several epochs of
+minibatch updates; ClipPPOLoss and GAE come from TorchRL (instantiated from ``conf/algo``).
+
+Additions from REFERENCE.md section 7: running observation and value normalisation, advantage normalisation,
+an adaptive-KL learning rate (target 0.008, lr / 1.5 or * 1.5), a linear learning-rate warm-up (residual), a
+bounds loss on the action mean, gradient-norm clipping, value bootstrap on truncation (GAE uses ``terminated``),
+and an early stop when the mean reward stops rising.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import torch
+from tensordict import TensorDictBase
+from tensordict.nn import TensorDictModule
+from torch import nn
+
+from maniptrans.rl.normalization import RunningNorm
+
+log = logging.getLogger(__name__)
+
+
+def gaussian_kl(loc0: torch.Tensor, scale0: torch.Tensor, loc1: torch.Tensor, scale1: torch.Tensor) -> torch.Tensor:
+    """Mean KL(old || new) of diagonal Gaussians ``(B, A)``."""
+    kl = torch.log(scale1 / scale0) + (scale0**2 + (loc0 - loc1) ** 2) / (2 * scale1**2) - 0.5
+    return kl.sum(-1).mean()
+
+
+def bounds_loss(loc: torch.Tensor, bound: float = 1.0) -> torch.Tensor:
+    """Mean squared excess of the action mean beyond ``[-bound, bound]``."""
+    return ((loc - bound).clamp(min=0) ** 2 + (loc + bound).clamp(max=0) ** 2).sum(-1).mean()
+
+
+def reward_slope(history: list[float], window: int) -> float:
+    """Least-squares slope of the last ``window`` entries (per iteration)."""
+    y = torch.tensor(history[-window:], dtype=torch.float64)
+    x = torch.arange(len(y), dtype=torch.float64)
+    x = x - x.mean()
+    return float((x * (y - y.mean())).sum() / (x * x).sum().clamp_min(1e-12))
+
+
+class DenormalizedValue(nn.Module):
+    """Critic in reward units for the advantage estimator: ``denorm(critic(obs))``."""
+
+    def __init__(self, critic: nn.Module, value_norm: RunningNorm):
+        super().__init__()
+        self.critic, self.value_norm = critic, value_norm
+
+    def forward(self, *obs: torch.Tensor) -> torch.Tensor:
+        return self.value_norm.denormalize(self.critic(*obs))
+
+
+@dataclass
+class PPOState:
+    """What a checkpoint restores besides the networks."""
+
+    iteration: int = 0
+    frames: int = 0
+    lr: float = 5e-4
+    reward_history: list[float] = field(default_factory=list)
+
+
+class PPO:
+    """One PPO learner.
+
+    Args:
+        actor: TorchRL probabilistic actor writing ``loc``, ``scale``, ``action`` and the log-prob.
+        critic: value module writing ``state_value`` in normalised units.
+        critic_net: the critic's ``nn.Module`` (in_keys as ``critic``), wrapped for the advantage estimator.
+        obs_norm: the shared observation normaliser (updated from each batch).
+        value_norm: running statistics of the value targets.
+        loss_factory: ``callable(actor_network=, critic_network=) -> ClipPPOLoss``.
+        advantage_factory: ``callable(value_network=) -> GAE``.
+        cfg: an ``AlgoConfig``.
+        obs_keys: the observation keys, to update ``obs_norm``.
+        params: the parameters to optimise (default: actor and critic, without frozen ones).
+    """
+
+    def __init__(
+        self,
+        actor,
+        critic: TensorDictModule,
+        critic_net: nn.Module,
+        obs_norm: RunningNorm,
+        value_norm: RunningNorm,
+        loss_factory: Callable,
+        advantage_factory: Callable,
+        cfg,
+        obs_keys,
+        params=None,
+    ):
+        self.actor, self.critic, self.cfg = actor, critic, cfg
+        self.dist_params = actor.module[0]  # the TensorDictModule writing loc and scale
+        self.obs_norm, self.value_norm, self.obs_keys = obs_norm, value_norm, list(obs_keys)
+        self.loss = loss_factory(actor_network=actor, critic_network=critic)
+        value_module = TensorDictModule(
+            DenormalizedValue(critic_net, value_norm), in_keys=critic.in_keys, out_keys=["state_value"]
+        )
+        self.advantage = advantage_factory(value_network=value_module)
+        params = params if params is not None else [p for p in self.loss.parameters() if p.requires_grad]
+        self.params = list({id(p): p for p in params}.values())
+        self.state = PPOState(lr=cfg.lr)
+        self.optim = torch.optim.Adam(self.params, lr=self._current_lr())
+
+    def _current_lr(self) -> float:
+        c = self.cfg
+        if self.state.iteration < c.warmup_epochs:
+            a = self.state.iteration / max(c.warmup_epochs, 1)
+            return c.warmup_lr_start + (self.state.lr - c.warmup_lr_start) * a
+        return self.state.lr
+
+    def _set_lr(self) -> None:
+        for g in self.optim.param_groups:
+            g["lr"] = self._current_lr()
+
+    @torch.no_grad()
+    def prepare(self, batch: TensorDictBase) -> TensorDictBase:
+        """Normalise observations' statistics, compute advantages and normalised value targets in place."""
+        self.obs_norm.update(torch.cat([batch.get(k) for k in self.obs_keys], -1))
+        self.advantage(batch)
+        target = batch.get("value_target")
+        self.value_norm.update(target)
+        batch.set("value_target", self.value_norm(target))
+        batch.set("state_value", self.value_norm(batch.get("state_value")))
+        return batch
+
+    def update(self, batch: TensorDictBase) -> dict[str, float]:
+        """Epochs of minibatch updates on a prepared batch ``(N, T)``; returns mean losses and the KL."""
+        c = self.cfg
+        flat = batch.reshape(-1)
+        n = flat.shape[0]
+        mb = min(c.minibatch_size, n)
+        stats: dict[str, list[float]] = {"loss_objective": [], "loss_critic": [], "loss_bounds": [], "kl": []}
+        self._set_lr()
+        for _ in range(c.epochs):
+            perm = torch.randperm(n)
+            for start in range(0, n - mb + 1, mb):
+                sub = flat[perm[start : start + mb]]
+                old_loc, old_scale = sub.get("loc").clone(), sub.get("scale").clone()
+                losses = self.loss(sub)
+                params = self.dist_params(sub.select(*self.dist_params.in_keys).clone())
+                loc, scale = params.get("loc"), params.get("scale")
+                b = bounds_loss(loc)
+                total = losses["loss_objective"] + losses["loss_critic"] + c.bounds_loss_coeff * b
+                if "loss_entropy" in losses.keys():
+                    total = total + losses["loss_entropy"]
+                self.optim.zero_grad(set_to_none=True)
+                total.backward()
+                torch.nn.utils.clip_grad_norm_(self.params, c.max_grad_norm)
+                self.optim.step()
+                with torch.no_grad():
+                    kl = float(gaussian_kl(old_loc, old_scale, loc.detach(), scale.detach()))
+                stats["loss_objective"].append(float(losses["loss_objective"].detach()))
+                stats["loss_critic"].append(float(losses["loss_critic"].detach()))
+                stats["loss_bounds"].append(float(b.detach()))
+                stats["kl"].append(kl)
+            self._adapt_lr(sum(stats["kl"][-max(1, n // mb) :]) / max(1, min(len(stats["kl"]), n // mb)))
+        self.state.iteration += 1
+        out = {k: sum(v) / max(len(v), 1) for k, v in stats.items()}
+        out["lr"] = self._current_lr()
+        return out
+
+    def _adapt_lr(self, kl: float) -> None:
+        c = self.cfg
+        if self.state.iteration < c.warmup_epochs or not math.isfinite(kl):
+            return
+        if kl > 2.0 * c.kl_target:
+            self.state.lr = max(self.state.lr / c.lr_factor, c.lr_min)
+        elif kl < 0.5 * c.kl_target:
+            self.state.lr = min(self.state.lr * c.lr_factor, c.lr_max)
+        self._set_lr()
+
+    def should_stop(self, mean_reward: float) -> bool:
+        """Record the iteration's mean reward; True when its slope over the last 8, 32 and 64 iterations is at most
+        ``early_stop_slope`` (needs 64 iterations of history)."""
+        h = self.state.reward_history
+        h.append(mean_reward)
+        if self.cfg.early_stop_slope is None or len(h) < 64:
+            return False
+        return all(reward_slope(h, w) <= self.cfg.early_stop_slope for w in (8, 32, 64))
+
+
+class Timer:
+    """Accumulates wall time per phase (simulation, inference, update)."""
+
+    def __init__(self):
+        self.totals: dict[str, float] = {}
+        self._t = time.perf_counter()
+
+    def lap(self, phase: str) -> None:
+        now = time.perf_counter()
+        self.totals[phase] = self.totals.get(phase, 0.0) + now - self._t
+        self._t = now
+
+    def shares(self) -> dict[str, float]:
+        total = sum(self.totals.values()) or 1.0
+        return {k: v / total for k, v in self.totals.items()}

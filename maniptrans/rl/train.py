@@ -1,0 +1,332 @@
+"""Assemble policy, PPO and collector from config and run the training loop (both ManipTrans stages).
+
+The loop is explicit: the collector fills ``num_envs x horizon`` frames, :class:`~maniptrans.rl.ppo.PPO`
+prepares advantages and updates; every iteration logs every reward term, success rate, tracking errors
+(E_j, E_ft), curriculum values and frames/s split into simulation, policy inference and update to TensorBoard,
+and shows a progress bar; checkpoints are written atomically and ``resume`` continues from the latest.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import hydra
+import torch
+from omegaconf import OmegaConf
+from tensordict.nn import TensorDictModule
+from torch import nn
+from torch.utils.tensorboard import SummaryWriter
+from tqdm import tqdm
+
+from maniptrans.envs.tracking import TrackingEnv
+from maniptrans.rl.checkpoint import latest_checkpoint, load_checkpoint, save_checkpoint
+from maniptrans.rl.networks import (
+    GaussianPolicyNet,
+    NormalizedInput,
+    ObsConcat,
+    ValueNet,
+    build_actor,
+    build_critic,
+    obs_keys,
+)
+from maniptrans.rl.normalization import RunningNorm
+from maniptrans.rl.ppo import PPO, Timer
+from maniptrans.rl.residual import FrozenImitator, ResidualPolicyNet
+
+log = logging.getLogger(__name__)
+IMITATOR_GROUPS = ("proprio", "privileged", "target")
+
+
+@dataclass
+class Policy:
+    """The trainable pieces of one stage."""
+
+    actor: Any
+    critic: TensorDictModule
+    actor_net: nn.Module
+    critic_net: nn.Module
+    obs_norm: RunningNorm
+    value_norm: RunningNorm
+    groups: list[str]
+    dims: dict[str, int]
+
+
+def group_dims(env: TrackingEnv) -> dict[str, int]:
+    """``{group: width}`` of the env's observation groups."""
+    spec = env.observation_spec["observation"]
+    return {k: spec[k].shape[-1] for k in spec.keys()}
+
+
+def build_imitator_policy(env: TrackingEnv, net_cfg) -> Policy:
+    """Gaussian actor and critic over the imitator's observation groups."""
+    dims = group_dims(env)
+    groups = [g for g in IMITATOR_GROUPS if g in dims]
+    width = sum(dims[g] for g in groups)
+    obs_norm = RunningNorm(width)
+    actor_net = NormalizedInput(
+        ObsConcat(obs_norm),
+        GaussianPolicyNet(width, env.action_dim, net_cfg.encoder, net_cfg.trunk, net_cfg.log_std_init),
+    )
+    critic_net = NormalizedInput(ObsConcat(obs_norm), ValueNet(width, net_cfg.encoder, net_cfg.trunk))
+    return Policy(
+        build_actor(actor_net, groups, env.action_spec),
+        build_critic(critic_net, groups),
+        actor_net,
+        critic_net,
+        obs_norm,
+        RunningNorm(1),
+        groups,
+        dims,
+    )
+
+
+def load_imitator(path: str | Path) -> tuple[NormalizedInput, dict]:
+    """Rebuild a trained imitator policy network from its checkpoint."""
+    ck = load_checkpoint(path)
+    meta = ck["meta"]
+    if meta.get("task") != "imitator":
+        raise ValueError(f"{path}: holds a '{meta.get('task')}' policy, expected an imitator")
+    net = meta["network"]
+    width = sum(meta["dims"][g] for g in meta["groups"])
+    policy = NormalizedInput(
+        ObsConcat(RunningNorm(width)),
+        GaussianPolicyNet(width, meta["action_dim"], net["encoder"], net["trunk"], net["log_std_init"]),
+    )
+    policy.load_state_dict(ck["actor_net"])
+    return policy, meta
+
+
+def build_residual_policy(env: TrackingEnv, net_cfg, imitator_paths: dict[str, str]) -> Policy:
+    """Frozen imitators (one per env side, from ``imitator_paths``) plus a residual actor and a critic."""
+    dims = group_dims(env)
+    groups = [g for g in IMITATOR_GROUPS if g in dims] + [g for g in dims if g not in IMITATOR_GROUPS]
+    H = len(env.sides)
+    imitators = []
+    for h, side in enumerate(env.sides):
+        if not imitator_paths.get(side):
+            raise ValueError(
+                f"the residual stage needs an imitator for the {side} hand: set stage.imitator_ckpt.{side}=<checkpoint>"
+            )
+        policy, meta = load_imitator(imitator_paths[side])
+        if meta["embodiment"] != env.embodiment.name:
+            raise ValueError(
+                f"{imitator_paths[side]}: imitator of '{meta['embodiment']}', env is '{env.embodiment.name}'"
+            )
+        for g in IMITATOR_GROUPS:
+            if meta["dims"][g] * H != dims[g]:
+                raise ValueError(
+                    f"{imitator_paths[side]}: observation group '{g}' has width {meta['dims'][g]}, "
+                    f"the env's is {dims[g] // H} per hand"
+                )
+        imitators.append(FrozenImitator(policy, h, H))
+    width = sum(dims[g] for g in groups)
+    obs_norm = RunningNorm(width)
+    residual = GaussianPolicyNet(
+        width + env.action_dim, env.action_dim, net_cfg.encoder, net_cfg.trunk, log_std_init=-1.0, head_gain=0.01
+    )
+    actor_net = ResidualPolicyNet(imitators, len(IMITATOR_GROUPS), ObsConcat(obs_norm), residual)
+    critic_net = NormalizedInput(ObsConcat(obs_norm), ValueNet(width, net_cfg.encoder, net_cfg.trunk))
+    return Policy(
+        build_actor(actor_net, groups, env.action_spec),
+        build_critic(critic_net, groups),
+        actor_net,
+        critic_net,
+        obs_norm,
+        RunningNorm(1),
+        groups,
+        dims,
+    )
+
+
+class TimedPolicy(nn.Module):
+    """Wrap the collector's policy to time inference."""
+
+    def __init__(self, actor, timer: dict):
+        super().__init__()
+        self.actor, self.timer = actor, timer
+
+    def forward(self, td):
+        t = time.perf_counter()
+        with torch.no_grad():
+            out = self.actor(td)
+        self.timer["inference"] = self.timer.get("inference", 0.0) + time.perf_counter() - t
+        return out
+
+
+def evaluate(env_factory, actor, episodes: int) -> dict[str, float]:
+    """Deterministic rollouts from the first frame of the sequences (``training=False`` env); means of E_j, E_ft
+    (cm) and the success rate."""
+    from tensordict.nn import InteractionType, set_interaction_type
+
+    env = env_factory()
+    with torch.no_grad(), set_interaction_type(InteractionType.DETERMINISTIC):
+        td = env.rollout(int(env.bank.length.max()), actor, break_when_any_done=False)
+    nxt = td["next"]
+    done = nxt["done"].squeeze(-1)
+    alive = (done.cumsum(-1) - done.long()) == 0  # frames up to and including the first done
+    j = (nxt["info", "joint_error"].squeeze(-1) * alive).sum() / alive.sum()
+    ft = (nxt["info", "tip_error"].squeeze(-1) * alive).sum() / alive.sum()
+    success = (nxt["info", "success"].squeeze(-1) & alive).any(-1).float().mean()
+    return {"E_j_cm": float(j) * 100, "E_ft_cm": float(ft) * 100, "success_rate": float(success), "episodes": episodes}
+
+
+def train(
+    env: TrackingEnv,
+    policy: Policy,
+    algo_cfg,
+    collector_cfg,
+    logger_cfg,
+    stage_cfg,
+    run_dir: Path,
+    meta: dict,
+    resolved_cfg: dict,
+    eval_env_factory=None,
+) -> dict[str, Any]:
+    """Train with PPO until ``stage_cfg.total_frames`` or the early stop; returns a summary.
+
+    Args:
+        env: the training env.
+        policy: from :func:`build_imitator_policy` or :func:`build_residual_policy`.
+        algo_cfg: ``AlgoConfig``.
+        collector_cfg: ``CollectorConfig``.
+        logger_cfg: ``LoggerConfig``.
+        stage_cfg: the stage config (total_frames, checkpointing, resume).
+        run_dir: where TensorBoard logs and checkpoints go.
+        meta: stored in checkpoints (embodiment, side, task, ...).
+        resolved_cfg: the run's resolved config, stored in checkpoints.
+        eval_env_factory: ``callable() -> env`` for the final deterministic evaluation (None skips it).
+    """
+    ckpt_dir = Path(stage_cfg.checkpoint_dir)
+    ckpt_dir = ckpt_dir if ckpt_dir.is_absolute() else run_dir / ckpt_dir
+    loss_factory = hydra.utils.instantiate(algo_cfg.loss)
+    adv_factory = hydra.utils.instantiate(algo_cfg.advantage)
+    ppo = PPO(
+        policy.actor,
+        policy.critic,
+        policy.critic_net,
+        policy.obs_norm,
+        policy.value_norm,
+        loss_factory,
+        adv_factory,
+        algo_cfg,
+        obs_keys(policy.groups),
+    )
+    if stage_cfg.resume and (latest := latest_checkpoint(ckpt_dir)) is not None:
+        ck = load_checkpoint(latest)
+        policy.actor_net.load_state_dict(ck["actor_net"])
+        policy.critic_net.load_state_dict(ck["critic_net"])
+        policy.value_norm.load_state_dict(ck["value_norm"])
+        ppo.optim.load_state_dict(ck["optim"])
+        ppo.state.__dict__.update(ck["ppo_state"])
+        env.curriculum.frames = ck.get("curriculum_frames", 0)
+        log.info("resumed from %s (iteration %d, %d frames)", latest, ppo.state.iteration, ppo.state.frames)
+    frames_per_batch = env.cfg.num_envs * algo_cfg.horizon
+    remaining = max(stage_cfg.total_frames - ppo.state.frames, frames_per_batch)
+    timer: dict[str, float] = {}
+    collector = hydra.utils.instantiate(collector_cfg.collector)(
+        env, TimedPolicy(policy.actor, timer), frames_per_batch=frames_per_batch, total_frames=remaining
+    )
+    writer = SummaryWriter(str(run_dir / "tensorboard"))
+    payload = lambda: {  # noqa: E731
+        "format": "maniptrans-checkpoint",
+        "meta": {
+            **meta,
+            "groups": policy.groups,
+            "dims": policy.dims,
+            "action_dim": env.action_dim,
+            "network": OmegaConf.to_container(algo_cfg.network)
+            if OmegaConf.is_config(algo_cfg.network)
+            else dict(algo_cfg.network.__dict__),
+        },
+        "actor_net": policy.actor_net.state_dict(),
+        "critic_net": policy.critic_net.state_dict(),
+        "value_norm": policy.value_norm.state_dict(),
+        "optim": ppo.optim.state_dict(),
+        "ppo_state": dict(ppo.state.__dict__),
+        "curriculum_frames": env.curriculum.frames,
+        "config": resolved_cfg,
+    }
+    bar = tqdm(
+        total=stage_cfg.total_frames,
+        initial=ppo.state.frames,
+        unit="frame",
+        disable=not logger_cfg.progress,
+        dynamic_ncols=True,
+    )
+    t_phase = Timer()
+    stopped_early = False
+    last = {}
+    start = time.perf_counter()
+    for batch in collector:
+        timer_inf = timer.pop("inference", 0.0)
+        t_phase.lap("collect")
+        ppo.prepare(batch)
+        stats = ppo.update(batch)
+        t_phase.lap("update")
+        ppo.state.frames += batch.numel()
+        nxt = batch["next"]
+        mean_reward = float(nxt["reward"].mean())
+        done = nxt["done"]
+        success = float(nxt["info", "success"][done].float().mean()) if done.any() else float("nan")
+        last = {
+            "reward": mean_reward,
+            "success_rate": success,
+            "E_j_cm": float(nxt["info", "joint_error"].mean()) * 100,
+            "E_ft_cm": float(nxt["info", "tip_error"].mean()) * 100,
+            **stats,
+        }
+        sim_time = t_phase.totals.get("collect", 0.0)
+        it = ppo.state.iteration
+        if it % logger_cfg.log_every == 0:
+            for k, v in last.items():
+                writer.add_scalar(f"train/{k}", v, ppo.state.frames)
+            for k, v in nxt["reward_terms"].items():
+                writer.add_scalar(f"reward_terms/{k}", float(v.mean()), ppo.state.frames)
+            c = env.curriculum
+            writer.add_scalar("curriculum/threshold_scale", c.scale, ppo.state.frames)
+            writer.add_scalar("curriculum/gravity_scale", c.gravity_scale, ppo.state.frames)
+            writer.add_scalar("curriculum/friction_scale", c.friction_scale, ppo.state.frames)
+            elapsed = time.perf_counter() - start
+            writer.add_scalar("perf/frames_per_s", ppo.state.frames / max(elapsed, 1e-9), ppo.state.frames)
+            writer.add_scalar("perf/share_simulation", (sim_time - timer_inf) / max(elapsed, 1e-9), ppo.state.frames)
+            writer.add_scalar("perf/share_inference", timer_inf / max(elapsed, 1e-9), ppo.state.frames)
+            writer.add_scalar(
+                "perf/share_update", t_phase.totals.get("update", 0.0) / max(elapsed, 1e-9), ppo.state.frames
+            )
+            writer.add_scalar("perf/diverged_total", env.diverged_total, ppo.state.frames)
+        bar.update(batch.numel())
+        bar.set_postfix(
+            reward=f"{mean_reward:.3f}",
+            sr=f"{success:.2f}",
+            ft=f"{last['E_ft_cm']:.2f}cm",
+            fps=f"{ppo.state.frames / max(time.perf_counter() - start, 1e-9):.0f}",
+        )
+        if it % stage_cfg.checkpoint_every == 0:
+            save_checkpoint(ckpt_dir / f"ckpt_{it:06d}.pt", payload())
+        if ppo.should_stop(mean_reward):
+            stopped_early = True
+            break
+    bar.close()
+    collector.shutdown()
+    final = save_checkpoint(ckpt_dir / f"ckpt_{ppo.state.iteration:06d}.pt", payload())
+    wall = time.perf_counter() - start
+    result = {
+        "checkpoint": str(final),
+        "frames": ppo.state.frames,
+        "iterations": ppo.state.iteration,
+        "wall_s": round(wall, 1),
+        "frames_per_s": round(ppo.state.frames / max(wall, 1e-9), 1),
+        "stopped_early": stopped_early,
+        "last": last,
+        "diverged_envs": env.diverged_total,
+    }
+    if eval_env_factory is not None:
+        result["eval"] = evaluate(eval_env_factory, policy.actor, stage_cfg.eval_episodes)
+        for k, v in result["eval"].items():
+            writer.add_scalar(f"eval/{k}", v, ppo.state.frames)
+    writer.close()
+    return result
