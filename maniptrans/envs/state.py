@@ -80,7 +80,7 @@ class StateReader:
 
     def points_at(self, b: SimBackend, bodies: torch.Tensor, offsets: torch.Tensor) -> torch.Tensor:
         """World positions ``(N, H, P, 3)`` of points fixed to ``bodies`` ``(H, P)`` with ``offsets``."""
-        pos, quat = b.xpos[:, bodies], b.xquat[:, bodies]
+        pos, quat = b.xpos[:, bodies].double(), b.xquat[:, bodies].double()
         return pos + quat_apply(quat, offsets.to(pos).expand_as(pos))
 
     def read(self, b: SimBackend, prev_points: torch.Tensor | None) -> SimState:
@@ -91,14 +91,14 @@ class StateReader:
             prev_points: ``(N, H, P, 3)`` body points one control step earlier, for their velocities; None gives
                 zero velocities.
         """
-        qpos, qvel, ctrl = b.qpos, b.qvel, b.ctrl
+        qpos, qvel, ctrl = b.qpos.double(), b.qvel.double(), b.ctrl.double()  # float32 on the GPU backend
         root_q = qpos[:, self.qpos_root]
         root_v = qvel[:, self.dof_root]
         quat = root_q[..., 3:]
         points = self.points_at(b, self.point_body, self.point_offset)
         pv = torch.zeros_like(points) if prev_points is None else (points - prev_points) / self.dt_control
         wrist_cmd = ctrl[:, self.wrist_act]
-        sd = b.sensordata
+        sd = b.sensordata.double()
         if self.contact_sensors.shape[-1]:
             adr = self.contact_sensors[..., None] + torch.arange(1, 4)  # (H, 5, K, 3)
             contact = sd[:, adr].sum(-2)  # sum over objects -> (N, H, 5, 3)
@@ -114,7 +114,7 @@ class StateReader:
             points=points,
             points_vel=pv,
             tips=self.points_at(b, self.tip_body, self.tip_offset),
-            joint_torque=b.actuator_force[:, self.joint_act],
+            joint_torque=b.actuator_force[:, self.joint_act].double(),
             wrist_force=wrist_cmd[..., :3] * self.force_gear,
             wrist_torque=wrist_cmd[..., 3:] * self.torque_gear,
             contact_force=contact,
@@ -124,6 +124,6 @@ class StateReader:
             state.obj_pos, state.obj_quat = oq[..., :3], oq[..., 3:]
             state.obj_lin_vel = ov[..., :3]
             state.obj_ang_vel = quat_apply(oq[..., 3:], ov[..., 3:])
-            state.obj_com = b.xipos[:, self.obj_body]
+            state.obj_com = b.xipos[:, self.obj_body].double()
             state.obj_mass = self.obj_mass
         return state

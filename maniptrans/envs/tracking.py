@@ -30,7 +30,7 @@ from maniptrans.envs.state import SimState, StateReader
 from maniptrans.envs.tasks import TASKS, Task
 from maniptrans.envs.terminations import TerminationParams
 from maniptrans.geometry import quat_apply, quat_conj, quat_mul, rotvec_to_quat
-from maniptrans.sim.cpu import CPUBackend
+from maniptrans.sim import backend_class
 from maniptrans.sim.scene import build_scene
 
 GROUP_ORDER = ("thumb_tip", "index_tip", "middle_tip", "ring_tip", "pinky_tip", "level_1", "level_2")
@@ -48,7 +48,7 @@ class TrackingEnv(EnvBase):
         sides: hands to simulate (default: the first sequence's).
         inits: per sequence ``{side: HandInit}`` from retargeting (default: wrist alignment + default pose).
         objects_cfg: object asset settings (convex decomposition, BPS); defaults when None.
-        backend_cls: the simulation backend class (CPU by default).
+        backend_cls: the simulation backend class (default: the one ``sim.backend`` names).
     """
 
     def __init__(
@@ -60,7 +60,7 @@ class TrackingEnv(EnvBase):
         sides: list[str] | None = None,
         inits: list[dict[str, HandInit]] | None = None,
         objects_cfg=None,
-        backend_cls=CPUBackend,
+        backend_cls=None,
     ):
         self.task: Task = TASKS[cfg.task]
         self.cfg, self.sim_cfg = cfg, sim
@@ -92,7 +92,7 @@ class TrackingEnv(EnvBase):
         ]
         poses = [(first.objects[n].pos[0].tolist(), first.objects[n].quat[0].tolist()) for n in meshes]
         self.scene = build_scene(embodiment, tuple(sides), objs, sim, poses)
-        self.backend = backend_cls(self.scene.model, cfg.num_envs)
+        self.backend = (backend_cls or backend_class(sim.backend))(self.scene.model, cfg.num_envs)
         self.reader = StateReader(self.scene, sides, sim)
         self.num_objects = len(objs)
         self._setup_constants(hands, objs, objects_cfg)
