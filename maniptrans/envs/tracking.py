@@ -354,7 +354,7 @@ class TrackingEnv(EnvBase):
         obs = self._observations()
         if diverged.any():  # the state of a diverged env is garbage until its reset: keep it out of the batch
             obs = {k: torch.where(diverged[:, None], torch.zeros_like(v), v) for k, v in obs.items()}
-        out = self._output(obs, terms, success, diverged, fails)
+        out = self._output(obs, terms, success, diverged, fails, ref)
         out.update(
             {
                 "reward": reward.float()[:, None],
@@ -385,12 +385,12 @@ class TrackingEnv(EnvBase):
             k: torch.nan_to_num(fn(self.state, ref, self.obs_ctx)).float() for k, fn in self.task.observations.items()
         }
 
-    def _output(self, obs, terms=None, success=None, diverged=None, fails=None) -> TensorDict:
+    def _output(self, obs, terms=None, success=None, diverged=None, fails=None, ref=None) -> TensorDict:
         N = self.cfg.num_envs
         zeros = torch.zeros(N, 1, dtype=torch.bool)
         term_names = list(self.task.rewards) + list(self.reward_params.group_names)
         terms = terms or {k: torch.zeros(N) for k in term_names}
-        ref = self._ref(self.t)  # tracking errors (m) at the current frame, for logging and metrics
+        ref = ref if ref is not None else self._ref(self.t)  # tracking errors (m) at the current frame
         joint_err = (self.state.points - ref["points"]).norm(dim=-1).mean((-1, -2))
         tip_err = (self.state.tips - ref["tips"]).norm(dim=-1).mean((-1, -2))
         info = {
