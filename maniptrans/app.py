@@ -102,12 +102,10 @@ def data_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
 
 
 def _env_inits(emb, seqs, sides):
-    """Initial robot states per sequence from retargeting when available, else the wrist alignment."""
-    try:
-        from maniptrans.retarget import retarget_inits
-    except ImportError:
-        return None
-    return retarget_inits(emb, seqs, sides)
+    """Initial robot states per sequence and side from retargeting (cached on disk)."""
+    from maniptrans.envs.reference import retargeted_inits
+
+    return retargeted_inits(emb, seqs, sides)
 
 
 def _single_side(seq, side: str):
@@ -134,8 +132,9 @@ def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     seqs = [_single_side(s, side) for s in load_data(cfg.data)]
     if not seqs:
         raise ValueError(f"data '{cfg.data.name}' gave no sequences for the imitator")
-    held_out = seqs[-max(1, len(seqs) // 10) :] if len(seqs) > 1 else seqs
-    train_seqs = [s for s in seqs if s not in held_out] or seqs
+    n_held = max(1, len(seqs) // 10) if len(seqs) > 1 else 0  # the last 10% are held out for evaluation
+    held_out = seqs[len(seqs) - n_held :] if n_held else seqs
+    train_seqs = seqs[: len(seqs) - n_held] if n_held else seqs
     env = TrackingEnv(emb, train_seqs, cfg.stage.env, cfg.sim, [side], _env_inits(emb, train_seqs, [side]), cfg.objects)
     policy = build_imitator_policy(env, cfg.algo.network)
     eval_cfg = OmegaConf.merge(cfg.stage.env, {"training": False, "num_envs": len(held_out)})
@@ -161,6 +160,19 @@ def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
         f"held-out E_j {result['eval']['E_j_cm']:.2f} cm, E_ft {result['eval']['E_ft_cm']:.2f} cm; "
         f"checkpoint {result['checkpoint']}"
     )
+    return result
+
+
+@register_stage("transfer")
+def transfer_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
+    """The main job: the residual stage on a bundled sample with the bundled imitators, then its evaluation."""
+    result = residual_stage(cfg, run_dir)
+    ev = result["eval"]
+    print("\ntransfer result (deterministic rollout of the final policy):")
+    print(f"  E_r {ev.get('E_r_deg', float('nan')):.2f} deg   E_t {ev.get('E_t_cm', float('nan')):.2f} cm   "
+          f"E_j {ev['E_j_cm']:.2f} cm   E_ft {ev['E_ft_cm']:.2f} cm   success {ev['success_rate']:.0%}   "
+          f"frames survived {ev['frames_survived']:.0f}")
+    print(f"  outputs: {run_dir} (checkpoints/, tensorboard/, result.json, resolved_config.yaml)")
     return result
 
 
@@ -213,6 +225,10 @@ def residual_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
 
 def run(cfg: DictConfig) -> dict[str, Any]:
     """Run the stage ``cfg.stage.name``: save the resolved config, run, save ``result.json``."""
+    if cfg.sim.threads:
+        import torch
+
+        torch.set_num_threads(cfg.sim.threads)
     from hydra.core.hydra_config import HydraConfig
 
     run_dir = Path(HydraConfig.get().runtime.output_dir) if HydraConfig.initialized() else Path.cwd()

@@ -168,6 +168,7 @@ class SimConfig:
     """Physics settings shared by every backend."""
 
     backend: str = "cpu"
+    threads: int = 0  # CPU backend worker threads (0: all cores); run independent jobs with 1 thread each
     timestep: float = 1.0 / 120.0
     substeps: int = 2
     integrator: str = "implicitfast"

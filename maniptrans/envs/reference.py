@@ -136,3 +136,14 @@ class ReferenceBank:
         if self.obj_pos is not None:
             out.update({k: getattr(self, k)[seq, t] for k in ("obj_pos", "obj_quat", "obj_lin_vel", "obj_ang_vel")})
         return out
+
+
+def retargeted_inits(embodiment, sequences: list[Sequence], sides: list[str], settings=None) -> list[dict[str, HandInit]]:
+    """Initial robot states per sequence and side from batched keypoint IK (cached on disk per sequence)."""
+    from maniptrans.retarget import retarget_sequence
+
+    out = []
+    for seq in sequences:
+        res = retarget_sequence(seq, embodiment, settings, sides=sides)
+        out.append({s: HandInit(res[s].root_pos.float(), res[s].root_quat.float(), res[s].q.float()) for s in sides})
+    return out

@@ -29,7 +29,7 @@ from maniptrans.envs.rewards import RewardParams, fingers
 from maniptrans.envs.state import SimState, StateReader
 from maniptrans.envs.tasks import TASKS, Task
 from maniptrans.envs.terminations import TerminationParams
-from maniptrans.geometry import quat_apply, quat_conj, quat_mul, rotvec_to_quat
+from maniptrans.geometry import quat_angle, quat_apply, quat_conj, quat_mul, rotvec_to_quat
 from maniptrans.sim import backend_class
 from maniptrans.sim.scene import build_scene
 
@@ -92,7 +92,9 @@ class TrackingEnv(EnvBase):
         ]
         poses = [(first.objects[n].pos[0].tolist(), first.objects[n].quat[0].tolist()) for n in meshes]
         self.scene = build_scene(embodiment, tuple(sides), objs, sim, poses)
-        self.backend = (backend_cls or backend_class(sim.backend))(self.scene.model, cfg.num_envs)
+        cls = backend_cls or backend_class(sim.backend)
+        kwargs = {"nthread": sim.threads} if sim.backend == "cpu" and backend_cls is None else {}
+        self.backend = cls(self.scene.model, cfg.num_envs, **kwargs)
         self.reader = StateReader(self.scene, sides, sim)
         self.num_objects = len(objs)
         self._setup_constants(hands, objs, objects_cfg)
@@ -190,6 +192,8 @@ class TrackingEnv(EnvBase):
                 frame=Unbounded(shape=(N, 1), dtype=torch.int64),
                 joint_error=Unbounded(shape=(N, 1), dtype=torch.float32),
                 tip_error=Unbounded(shape=(N, 1), dtype=torch.float32),
+                object_pos_error=Unbounded(shape=(N, 1), dtype=torch.float32),
+                object_rot_error=Unbounded(shape=(N, 1), dtype=torch.float32),
                 sequence=Unbounded(shape=(N, 1), dtype=torch.int64),
                 **{f"fail_{k}": Categorical(2, shape=(N, 1), dtype=torch.bool) for k in self.task.terminations},
                 shape=(N,),
@@ -393,6 +397,11 @@ class TrackingEnv(EnvBase):
         ref = ref if ref is not None else self._ref(self.t)  # tracking errors (m) at the current frame
         joint_err = (self.state.points - ref["points"]).norm(dim=-1).mean((-1, -2))
         tip_err = (self.state.tips - ref["tips"]).norm(dim=-1).mean((-1, -2))
+        if self.num_objects:  # m and rad, mean over objects
+            obj_pos_err = (self.state.obj_pos - ref["obj_pos"]).norm(dim=-1).mean(-1)
+            obj_rot_err = quat_angle(self.state.obj_quat, ref["obj_quat"]).mean(-1)
+        else:
+            obj_pos_err = obj_rot_err = torch.zeros(N, dtype=torch.float64)
         info = {
             "success": zeros if success is None else success[:, None],
             "diverged": zeros if diverged is None else diverged[:, None],
@@ -400,6 +409,8 @@ class TrackingEnv(EnvBase):
             "sequence": self.seq[:, None].clone(),
             "joint_error": torch.nan_to_num(joint_err, nan=1.0).float()[:, None],
             "tip_error": torch.nan_to_num(tip_err, nan=1.0).float()[:, None],
+            "object_pos_error": obj_pos_err.float()[:, None],
+            "object_rot_error": obj_rot_err.float()[:, None],
         }
         for k in self.task.terminations:
             info[f"fail_{k}"] = zeros if fails is None else fails[k][:, None]

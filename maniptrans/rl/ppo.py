@@ -120,8 +120,11 @@ class PPO:
 
     @torch.no_grad()
     def prepare(self, batch: TensorDictBase) -> TensorDictBase:
-        """Normalise observations' statistics, compute advantages and normalised value targets in place."""
-        self.obs_norm.update(torch.cat([batch.get(k) for k in self.obs_keys], -1))
+        """Compute advantages and normalised value targets in place.
+
+        The observation statistics are updated after the update (:meth:`update`), so that the policy is
+        optimised with the same input normalisation it collected the batch with.
+        """
         self.advantage(batch)
         target = batch.get("value_target")
         self.value_norm.update(target)
@@ -161,6 +164,7 @@ class PPO:
                 stats["kl"].append(kl)
             self._adapt_lr(sum(stats["kl"][-max(1, n // mb) :]) / max(1, min(len(stats["kl"]), n // mb)))
         self.state.iteration += 1
+        self.obs_norm.update(torch.cat([batch.get(k) for k in self.obs_keys], -1))
         out = {k: sum(v) / max(len(v), 1) for k, v in stats.items()}
         out["lr"] = self._current_lr()
         return out

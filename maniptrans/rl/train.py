@@ -9,6 +9,7 @@ and shows a progress bar; checkpoints are written atomically and ``resume`` cont
 from __future__ import annotations
 
 import logging
+import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -168,10 +169,22 @@ def evaluate(env_factory, actor, episodes: int) -> dict[str, float]:
     nxt = td["next"]
     done = nxt["done"].squeeze(-1)
     alive = (done.cumsum(-1) - done.long()) == 0  # frames up to and including the first done
-    j = (nxt["info", "joint_error"].squeeze(-1) * alive).sum() / alive.sum()
-    ft = (nxt["info", "tip_error"].squeeze(-1) * alive).sum() / alive.sum()
+
+    def mean(key):
+        return float((nxt["info", key].squeeze(-1) * alive).sum() / alive.sum())
+
     success = (nxt["info", "success"].squeeze(-1) & alive).any(-1).float().mean()
-    return {"E_j_cm": float(j) * 100, "E_ft_cm": float(ft) * 100, "success_rate": float(success), "episodes": episodes}
+    out = {
+        "E_j_cm": mean("joint_error") * 100,
+        "E_ft_cm": mean("tip_error") * 100,
+        "success_rate": float(success),
+        "episodes": int(td.batch_size[0]),
+        "frames_survived": float(alive.sum(-1).float().mean()),
+    }
+    if env.num_objects:
+        out["E_t_cm"] = mean("object_pos_error") * 100
+        out["E_r_deg"] = math.degrees(mean("object_rot_error"))
+    return out
 
 
 def train(
