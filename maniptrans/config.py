@@ -61,12 +61,14 @@ class SideConfig:
     The robot root orientation is ``R_human_wrist @ R``, with ``R`` the product of ``wrist_rotation`` in order
     (human wrist in MANO's frame: right hand fingers along -x, palm facing -y); ``wrist_translation`` is where
     the human wrist lies in the robot root frame: the root sits at ``p_wrist - R_root @ wrist_translation``.
-    ``mirror_offsets`` (x, y or z) reflects the local offsets of the keypoint map and fingertips across that
+    ``body_map`` renames bodies for this side (e.g. a left hand whose finger links are numbered in the other
+    order); names not in it are used as written. ``mirror_offsets`` (x, y or z) reflects the local offsets of the keypoint map and fingertips across that
     link-frame axis for this side, for mirrored hands whose offsets are declared once for the right side.
     """
 
     urdf: str = MISSING
     prefix: str = ""
+    body_map: dict[str, str] = field(default_factory=dict)  # this side's name for a body named in the YAML
     mirror_offsets: str | None = None
     wrist_rotation: list[AxisRotation] = field(default_factory=list)
     wrist_translation: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])

@@ -12,9 +12,13 @@ right:
   wrist_translation: [0.0, 0.0, -0.095]
 left:
   urdf: embodiments/allegro/left.urdf
-  # the mirror image of the right alignment (checked: fingers along +x, palm facing +y of MANO's left frame)
-  wrist_rotation: [{axis: x, deg: 90}, {axis: y, deg: 90}]
+  # ManipTrans: robot base = MANO wrist @ Rz(-pi/2) Rx(-pi/2)
+  wrist_rotation: [{axis: z, deg: -90}, {axis: x, deg: -90}]
   wrist_translation: [0.0, 0.0, -0.095]
+  # the left model numbers its fingers the other way round: index = links 8-11, ring = links 0-3
+  body_map: {link_0.0: link_8.0, link_1.0: link_9.0, link_2.0: link_10.0, link_3.0: link_11.0,
+             link_3.0_tip: link_11.0_tip, link_8.0: link_0.0, link_9.0: link_1.0, link_10.0: link_2.0,
+             link_11.0: link_3.0, link_11.0_tip: link_3.0_tip}
 root_body: base_link
 joints: [joint_0.0, joint_1.0, joint_2.0, joint_3.0, joint_4.0, joint_5.0, joint_6.0, joint_7.0,
          joint_8.0, joint_9.0, joint_10.0, joint_11.0, joint_12.0, joint_13.0, joint_14.0, joint_15.0]

@@ -71,8 +71,8 @@ class Hand:
         self.joint_names = [self.prefix + j for j in cfg.joints]
 
     def name(self, local: str) -> str:
-        """Full body/joint name for a name written without the side prefix."""
-        return self.prefix + local
+        """Full body/joint name for a name written without the side prefix (after this side's ``body_map``)."""
+        return self.prefix + self.side_cfg.body_map.get(local, local)
 
     # ------------------------------------------------------------------ MuJoCo
     def spec(self) -> mujoco.MjSpec:
