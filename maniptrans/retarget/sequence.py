@@ -1,0 +1,113 @@
+"""Retarget whole sequences (one or two hands), with the disk cache."""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+import torch
+
+from maniptrans.data.schema import HandTrajectory, Sequence
+from maniptrans.embodiments import Embodiment, Hand, load_embodiment
+from maniptrans.retarget.cache import cache_key, cache_path
+from maniptrans.retarget.ik import retarget_keypoints
+from maniptrans.retarget.result import RetargetResult
+from maniptrans.retarget.settings import RetargetSettings
+
+_log = logging.getLogger(__name__)
+
+
+def retarget_hand(
+    hand: Hand,
+    traj: HandTrajectory,
+    settings: RetargetSettings | None = None,
+    *,
+    embodiment: str = "",
+    sequence: str = "sequence",
+    cache: bool = True,
+    cache_root: str | Path | None = None,
+    device: str | torch.device = "cpu",
+) -> RetargetResult:
+    """Retarget one hand trajectory, reading and writing the disk cache.
+
+    Args:
+        hand: the robot hand of the trajectory's side.
+        traj: the human hand (``joints (T, 21, 3)``, ``wrist_pos (T, 3)``, ``wrist_quat (T, 4)``).
+        settings: optimiser settings (defaults when None).
+        embodiment: embodiment name (for the result and the cache file name).
+        sequence: sequence name (for the cache file name only; the key hashes the arrays).
+        cache: look up and store the result under ``cache_root``.
+        cache_root: cache folder (default ``cache_dir() / "retarget"``).
+        device: where the optimisation runs (not part of the cache key).
+
+    Returns:
+        The result; ``from_cache`` tells whether it was loaded.
+
+    """
+    settings = settings or RetargetSettings()
+    joints, wrist_pos, wrist_quat = traj.joints, traj.wrist_pos, traj.wrist_quat
+    if not cache:
+        return retarget_keypoints(hand, joints, wrist_pos, wrist_quat, settings, embodiment, device)
+    key = cache_key(hand, joints, wrist_pos, wrist_quat, settings)
+    path = cache_path(key, sequence, embodiment or hand.cfg.name, hand.side, cache_root)
+    if path.exists():
+        try:
+            result = RetargetResult.load(path)
+            if result.cache_key == key:
+                _log.debug("retarget cache hit: %s", path)
+                return result
+        except ValueError as e:
+            _log.warning("ignoring unreadable retarget cache file: %s", e)
+    result = retarget_keypoints(hand, joints, wrist_pos, wrist_quat, settings, embodiment, device)
+    result.cache_key = key
+    result.save(path)
+    _log.debug("retarget cache write: %s", path)
+    return result
+
+
+def retarget_sequence(
+    seq: Sequence,
+    embodiment: Embodiment | str,
+    settings: RetargetSettings | None = None,
+    *,
+    sides: list[str] | None = None,
+    cache: bool = True,
+    cache_root: str | Path | None = None,
+    device: str | torch.device = "cpu",
+) -> dict[str, RetargetResult]:
+    """Retarget every hand of a sequence to an embodiment.
+
+    Args:
+        seq: the human sequence (one or two hands).
+        embodiment: an :class:`~maniptrans.embodiments.Embodiment` or a registered name.
+        settings: optimiser settings (defaults when None).
+        sides: the hands to retarget (default: all of the sequence's).
+        cache: use the disk cache (see :func:`retarget_hand`).
+        cache_root: cache folder (default ``cache_dir() / "retarget"``).
+        device: where the optimisation runs.
+
+    Returns:
+        ``{side: RetargetResult}``, right first.
+
+    Raises:
+        KeyError: a requested side is not in the sequence.
+
+    """
+    emb = load_embodiment(embodiment) if isinstance(embodiment, str) else embodiment
+    sides = seq.sides if sides is None else list(sides)
+    missing = [s for s in sides if s not in seq.sides]
+    if missing:
+        raise KeyError(f"sequence '{seq.name}' has no {missing} hand (it has {seq.sides})")
+    return {
+        side: retarget_hand(
+            emb.hand(side),
+            seq.hands[side],
+            settings,
+            embodiment=emb.name,
+            sequence=seq.name,
+            cache=cache,
+            cache_root=cache_root,
+            device=device,
+        )
+        for side in sides
+    }
