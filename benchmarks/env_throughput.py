@@ -1,8 +1,8 @@
 """Environment throughput vs raw physics, side by side in one run (bimanual Inspire scene with an object).
 
 For each ``num_envs``: raw ``mujoco.batch`` physics frames/s on the env's own scene from the env's own start
-states (``substeps`` physics steps per frame, the env's initial controls), our env's frames/s (zero actions, no policy, resets of finished envs included), and
-their ratio; the same physics timed inside the env (its own trajectory: "in-env physics") and the env's share
+states (``substeps`` physics steps per frame, the env's initial controls), our env's frames/s (zero actions, no
+policy, resets of finished envs included), and their ratio; the same physics timed inside the env (its own trajectory: "in-env physics") and the env's share
 of it; plus the memory per env. Target: env/raw >= 0.7 at 256 envs.
 
 Usage: python benchmarks/env_throughput.py [--num-envs 64 256 1024] [--frames 64] [--task residual]
@@ -33,8 +33,9 @@ def rss_mb() -> float:
 
 
 def bimanual_sequence():
-    cfg = OmegaConf.structured(SyntheticDataConfig(kind="hand_object", tasks=["bimanual_lift"], num_sequences=1,
-                                                   seconds=3.0, seed=0))
+    cfg = OmegaConf.structured(
+        SyntheticDataConfig(kind="hand_object", tasks=["bimanual_lift"], num_sequences=1, seconds=3.0, seed=0)
+    )
     return load_data(cfg)[0]
 
 
@@ -87,18 +88,24 @@ def main() -> None:
     args = ap.parse_args()
     torch.set_num_threads(1)  # the physics thread pool uses the cores; torch work here is small
     emb, sim, seq = load_embodiment("inspire"), OmegaConf.structured(SimConfig()), bimanual_sequence()
-    print(f"bimanual inspire + {seq.object_names}, task={args.task}, {os.cpu_count()} CPUs, "
-          f"{sim.substeps} substeps of {sim.timestep:.4f} s per frame")
-    print(f"{'num_envs':>9}{'raw frames/s':>15}{'in-env physics':>16}{'env frames/s':>15}{'env/raw':>9}"
-          f"{'env/physics':>13}{'MB/env':>9}")
+    print(
+        f"bimanual inspire + {seq.object_names}, task={args.task}, {os.cpu_count()} CPUs, "
+        f"{sim.substeps} substeps of {sim.timestep:.4f} s per frame"
+    )
+    print(
+        f"{'num_envs':>9}{'raw frames/s':>15}{'in-env physics':>16}{'env frames/s':>15}{'env/raw':>9}"
+        f"{'env/physics':>13}{'MB/env':>9}"
+    )
     for n in args.num_envs:
         before = rss_mb()
         env = TrackingEnv(emb, [seq], OmegaConf.structured(EnvConfig(task=args.task, num_envs=n)), sim)
         per_env = (rss_mb() - before) / n
         env_fps, physics_fps = env_frames_per_s(env, args.frames)
         raw_fps = raw_frames_per_s(env, args.frames, sim.substeps)
-        print(f"{n:>9}{raw_fps:>15,.0f}{physics_fps:>16,.0f}{env_fps:>15,.0f}{env_fps / raw_fps:>9.2f}"
-              f"{env_fps / physics_fps:>13.2f}{per_env:>9.3f}")
+        print(
+            f"{n:>9}{raw_fps:>15,.0f}{physics_fps:>16,.0f}{env_fps:>15,.0f}{env_fps / raw_fps:>9.2f}"
+            f"{env_fps / physics_fps:>13.2f}{per_env:>9.3f}"
+        )
         del env
 
 

@@ -169,9 +169,11 @@ def transfer_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     result = residual_stage(cfg, run_dir)
     ev = result["eval"]
     print("\ntransfer result (deterministic rollout of the final policy):")
-    print(f"  E_r {ev.get('E_r_deg', float('nan')):.2f} deg   E_t {ev.get('E_t_cm', float('nan')):.2f} cm   "
-          f"E_j {ev['E_j_cm']:.2f} cm   E_ft {ev['E_ft_cm']:.2f} cm   success {ev['success_rate']:.0%}   "
-          f"frames survived {ev['frames_survived']:.0f}")
+    print(
+        f"  E_r {ev.get('E_r_deg', float('nan')):.2f} deg   E_t {ev.get('E_t_cm', float('nan')):.2f} cm   "
+        f"E_j {ev['E_j_cm']:.2f} cm   E_ft {ev['E_ft_cm']:.2f} cm   success {ev['success_rate']:.0%}   "
+        f"frames survived {ev['frames_survived']:.0f}"
+    )
     print(f"  outputs: {run_dir} (checkpoints/, tensorboard/, result.json, resolved_config.yaml)")
     return result
 

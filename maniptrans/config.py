@@ -62,8 +62,9 @@ class SideConfig:
     (human wrist in MANO's frame: right hand fingers along -x, palm facing -y); ``wrist_translation`` is where
     the human wrist lies in the robot root frame: the root sits at ``p_wrist - R_root @ wrist_translation``.
     ``body_map`` renames bodies for this side (e.g. a left hand whose finger links are numbered in the other
-    order); names not in it are used as written. ``mirror_offsets`` (x, y or z) reflects the local offsets of the keypoint map and fingertips across that
-    link-frame axis for this side, for mirrored hands whose offsets are declared once for the right side.
+    order); names not in it are used as written. ``mirror_offsets`` (x, y or z) reflects the local offsets of the
+    keypoint map and fingertips across that link-frame axis for this side, for mirrored hands whose offsets are
+    declared once for the right side.
     """
 
     urdf: str = MISSING
@@ -401,15 +402,27 @@ class AlgoConfig:
     bounds_loss_coeff: float = 1e-4
     early_stop_slope: float | None = 1e-4  # stop when the reward's slope over 8, 32 and 64 iterations is below
     network: NetworkConfig = field(default_factory=NetworkConfig)
-    loss: Any = field(default_factory=lambda: {
-        "_target_": "torchrl.objectives.ClipPPOLoss", "_partial_": True, "clip_epsilon": 0.2,
-        "entropy_bonus": False, "critic_coeff": 2.0, "loss_critic_type": "l2", "clip_value": True,
-        "normalize_advantage": True,
-    })
-    advantage: Any = field(default_factory=lambda: {
-        "_target_": "torchrl.objectives.value.GAE", "_partial_": True, "gamma": 0.99, "lmbda": 0.95,
-        "average_gae": False,
-    })
+    loss: Any = field(
+        default_factory=lambda: {
+            "_target_": "torchrl.objectives.ClipPPOLoss",
+            "_partial_": True,
+            "clip_epsilon": 0.2,
+            "entropy_bonus": False,
+            "critic_coeff": 2.0,
+            "loss_critic_type": "l2",
+            "clip_value": True,
+            "normalize_advantage": True,
+        }
+    )
+    advantage: Any = field(
+        default_factory=lambda: {
+            "_target_": "torchrl.objectives.value.GAE",
+            "_partial_": True,
+            "gamma": 0.99,
+            "lmbda": 0.95,
+            "average_gae": False,
+        }
+    )
 
 
 @dataclass
@@ -417,9 +430,13 @@ class CollectorConfig:
     """A TorchRL collector, instantiated with Hydra (env, policy and frames per batch injected)."""
 
     name: str = "sync"
-    collector: Any = field(default_factory=lambda: {
-        "_target_": "torchrl.collectors.Collector", "_partial_": True, "auto_register_policy_transforms": False,
-    })
+    collector: Any = field(
+        default_factory=lambda: {
+            "_target_": "torchrl.collectors.Collector",
+            "_partial_": True,
+            "auto_register_policy_transforms": False,
+        }
+    )
 
 
 @dataclass

@@ -19,8 +19,9 @@ from maniptrans.data.synthetic import hand_object_sequence, sequence_generator
 
 OUT = Path(__file__).resolve().parents[1] / "datasets" / "samples"
 SAMPLES = {
-    "bimanual_lift": SyntheticDataConfig(kind="hand_object", tasks=["bimanual_lift"], seconds=2.0, seed=1,
-                                         num_sequences=1),
+    "bimanual_lift": SyntheticDataConfig(
+        kind="hand_object", tasks=["bimanual_lift"], seconds=2.0, seed=1, num_sequences=1
+    ),
     "hand_only": SyntheticDataConfig(kind="hand_only", sides=["right"], seconds=2.0, seed=2, num_sequences=1),
 }
 
@@ -28,8 +29,9 @@ SAMPLES = {
 def grasp_and_lift(frames: int = 60, lead: int = 15):
     """A 60-frame single-hand grasp-and-lift: a 4 s synthetic single-hand box task cropped to the frames from
     just before the grasp closes through the lift."""
-    seq, info = hand_object_sequence("single", sequence_generator(3, 0), seconds=4.0, shapes=("box",),
-                                     name="grasp_lift_box")
+    seq, info = hand_object_sequence(
+        "single", sequence_generator(3, 0), seconds=4.0, shapes=("box",), name="grasp_lift_box"
+    )
     first = info.hold["right"][0]
     return crop(seq, max(first - lead, 0), max(first - lead, 0) + frames)
 

@@ -138,7 +138,9 @@ class ReferenceBank:
         return out
 
 
-def retargeted_inits(embodiment, sequences: list[Sequence], sides: list[str], settings=None) -> list[dict[str, HandInit]]:
+def retargeted_inits(
+    embodiment, sequences: list[Sequence], sides: list[str], settings=None
+) -> list[dict[str, HandInit]]:
     """Initial robot states per sequence and side from batched keypoint IK (cached on disk per sequence)."""
     from maniptrans.retarget import retarget_sequence
 

@@ -72,6 +72,7 @@ class TrackingEnv(EnvBase):
         self.embodiment, self.sides = embodiment, sides
         hands = {s: embodiment.hand(s) for s in sides}
         self.bank = ReferenceBank(sequences, sides, hands, inits)
+        self.retargeted = inits is not None
         # the scene: objects from the first sequence (all sequences share them)
         first = sequences[0]
         meshes = (
@@ -144,7 +145,15 @@ class TrackingEnv(EnvBase):
             torch.as_tensor(m.geom_friction[self.object_geoms.numpy(), 0]) if len(self.object_geoms) else torch.zeros(0)
         )
         # targets of the robot root from the human wrist, per sequence and frame
-        self.bank.root_pos, self.bank.root_quat = self._root_targets(hands)
+        # the wrist targets: the retargeted robot root when initial states come from retargeting (consistent with
+        # the finger targets it was fitted to), else the human wrist through the embodiment's alignment
+        if self.retargeted:
+            self.bank.root_pos, self.bank.root_quat = (
+                self.bank.init_root_pos.double(),
+                self.bank.init_root_quat.double(),
+            )
+        else:
+            self.bank.root_pos, self.bank.root_quat = self._root_targets(hands)
 
     def _root_targets(self, hands):
         pos, quat = [], []

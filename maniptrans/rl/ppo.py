@@ -105,6 +105,7 @@ class PPO:
         params = params if params is not None else [p for p in self.loss.parameters() if p.requires_grad]
         self.params = list({id(p): p for p in params}.values())
         self.state = PPOState(lr=cfg.lr)
+        self.skipped_steps = 0
         self.optim = torch.optim.Adam(self.params, lr=self._current_lr())
 
     def _current_lr(self) -> float:
@@ -117,6 +118,13 @@ class PPO:
     def _set_lr(self) -> None:
         for g in self.optim.param_groups:
             g["lr"] = self._current_lr()
+
+    @torch.no_grad()
+    def warm_up_normalizer(self, env, steps: int) -> None:
+        """Initialise the observation statistics from a short rollout of the initial policy (so that the first
+        update does not see the normaliser jump from its identity start)."""
+        td = env.rollout(steps, self.actor, break_when_any_done=False)
+        self.obs_norm.update(torch.cat([td.get(k) for k in self.obs_keys], -1))
 
     @torch.no_grad()
     def prepare(self, batch: TensorDictBase) -> TensorDictBase:
@@ -154,7 +162,10 @@ class PPO:
                     total = total + losses["loss_entropy"]
                 self.optim.zero_grad(set_to_none=True)
                 total.backward()
-                torch.nn.utils.clip_grad_norm_(self.params, c.max_grad_norm)
+                grad_norm = torch.nn.utils.clip_grad_norm_(self.params, c.max_grad_norm)
+                if not (torch.isfinite(total) and torch.isfinite(grad_norm)):
+                    self.skipped_steps += 1  # a non-finite loss or gradient never reaches the weights
+                    continue
                 self.optim.step()
                 with torch.no_grad():
                     kl = float(gaussian_kl(old_loc, old_scale, loc.detach(), scale.detach()))
@@ -162,11 +173,14 @@ class PPO:
                 stats["loss_critic"].append(float(losses["loss_critic"].detach()))
                 stats["loss_bounds"].append(float(b.detach()))
                 stats["kl"].append(kl)
-            self._adapt_lr(sum(stats["kl"][-max(1, n // mb) :]) / max(1, min(len(stats["kl"]), n // mb)))
+            recent = [k for k in stats["kl"][-max(1, n // mb) :] if math.isfinite(k)]
+            if recent:
+                self._adapt_lr(sum(recent) / len(recent))
         self.state.iteration += 1
         self.obs_norm.update(torch.cat([batch.get(k) for k in self.obs_keys], -1))
         out = {k: sum(v) / max(len(v), 1) for k, v in stats.items()}
         out["lr"] = self._current_lr()
+        out["skipped_steps"] = self.skipped_steps
         return out
 
     def _adapt_lr(self, kl: float) -> None:

@@ -70,7 +70,8 @@ def build_imitator_policy(env: TrackingEnv, net_cfg) -> Policy:
     obs_norm = RunningNorm(width)
     actor_net = NormalizedInput(
         ObsConcat(obs_norm),
-        GaussianPolicyNet(width, env.action_dim, net_cfg.encoder, net_cfg.trunk, net_cfg.log_std_init),
+        # a small head: the first actions are near zero (no wrist force, mid-range joint targets)
+        GaussianPolicyNet(width, env.action_dim, net_cfg.encoder, net_cfg.trunk, net_cfg.log_std_init, head_gain=0.01),
     )
     critic_net = NormalizedInput(ObsConcat(obs_norm), ValueNet(width, net_cfg.encoder, net_cfg.trunk))
     return Policy(
@@ -237,6 +238,9 @@ def train(
         ppo.state.__dict__.update(ck["ppo_state"])
         env.curriculum.frames = ck.get("curriculum_frames", 0)
         log.info("resumed from %s (iteration %d, %d frames)", latest, ppo.state.iteration, ppo.state.frames)
+    if ppo.state.frames == 0:
+        ppo.warm_up_normalizer(env, algo_cfg.horizon)
+        env.curriculum.frames = 0
     frames_per_batch = env.cfg.num_envs * algo_cfg.horizon
     remaining = max(stage_cfg.total_frames - ppo.state.frames, frames_per_batch)
     timer: dict[str, float] = {}
