@@ -2,8 +2,8 @@
 
 For each ``num_envs``: raw ``mujoco.batch`` physics frames/s on the env's own scene from the env's own start
 states (``substeps`` physics steps per frame, the env's initial controls), our env's frames/s (zero actions, no
-policy, resets of finished envs included), and their ratio; the same physics timed inside the env (its own trajectory: "in-env physics") and the env's share
-of it; plus the memory per env. Target: env/raw >= 0.7 at 256 envs.
+policy, resets of finished envs included), and their ratio; the same physics timed inside the env (its own
+trajectory: "in-env physics") and the env's share of it; plus the memory per env. Target: env/raw >= 0.7 at 256 envs.
 
 Usage: python benchmarks/env_throughput.py [--num-envs 64 256 1024] [--frames 64] [--task residual]
 """
