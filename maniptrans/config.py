@@ -160,10 +160,14 @@ class FrictionConfig:
 class WristConfig:
     """The floating wrist: force/torque motors in the world frame (REFERENCE.md section 3)."""
 
-    force_gear: float = 500.0 / 60.0
-    torque_gear: float = 20.0 / 60.0
-    linear_damping: float = 20.0
-    angular_damping: float = 20.0
+    force_gear: float = 500.0 / 60.0  # N per unit command (official: a * dt * 500)
+    torque_gear: float = 20.0 / 60.0  # N m per unit command (official: a * dt * 20)
+    # when set, the gears scale with each hand instead: force = accel x hand mass, torque = accel x rotational
+    # inertia about the root (m/s^2, rad/s^2), so that one policy setting suits light and heavy hands
+    force_accel: float | None = None
+    torque_accel: float | None = None
+    linear_damping: float = 20.0  # 1/s, times the hand mass
+    angular_damping: float = 20.0  # 1/s, times the hand's rotational inertia
 
 
 @dataclass
@@ -380,6 +384,7 @@ class NetworkConfig:
     encoder: list[int] = field(default_factory=lambda: [512, 512, 512, 256])
     trunk: list[int] = field(default_factory=lambda: [512, 128, 64])
     log_std_init: float = 0.0
+    wrist_log_std_init: float | None = None  # separate initial log-std of the 6 wrist commands per hand
 
 
 @dataclass

@@ -70,7 +70,9 @@ class StateReader:
         self.tip_body = torch.tensor([body_ids(h, h.hand.fingertip_points[0]) for h in hands])  # (H, 5)
         self.tip_offset = torch.stack([h.hand.fingertip_points[1] for h in hands]).double()
         self.contact_sensors = torch.tensor(np.stack([h.contact_sensors for h in hands]))  # (H, 5, K)
-        self.force_gear, self.torque_gear = sim.wrist.force_gear, sim.wrist.torque_gear
+        gear = torch.as_tensor(m.actuator_gear)[self.wrist_act]  # (H, 6, 6): each motor's wrench direction
+        self.force_gear = gear[:, :3, :3].diagonal(dim1=-2, dim2=-1).double()  # (H, 3) N per unit command
+        self.torque_gear = gear[:, 3:, 3:6].diagonal(dim1=-2, dim2=-1).double()  # (H, 3) N m per unit command
         objs = list(scene.objects.values())
         self.obj_qpos = torch.tensor([list(range(o.qpos.start, o.qpos.stop)) for o in objs]).reshape(len(objs), 7)
         self.obj_dof = torch.tensor([list(range(o.dof.start, o.dof.stop)) for o in objs]).reshape(len(objs), 6)

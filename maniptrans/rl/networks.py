@@ -54,7 +54,7 @@ class ObsConcat(nn.Module):
 
 
 class GaussianPolicyNet(nn.Module):
-    """``obs -> (loc, scale)``: backbone, linear head, state-independent log-std."""
+    """``obs -> (loc, scale)``: backbone, linear head, state-independent log-std (a scalar or one per action)."""
 
     def __init__(
         self, obs_dim: int, action_dim: int, encoder, trunk, log_std_init: float = 0.0, head_gain: float = 1.0
@@ -64,7 +64,8 @@ class GaussianPolicyNet(nn.Module):
         self.head = nn.Linear(self.backbone.out_dim, action_dim)
         nn.init.xavier_uniform_(self.head.weight, gain=head_gain)
         nn.init.zeros_(self.head.bias)
-        self.log_std = nn.Parameter(torch.full((action_dim,), float(log_std_init)))
+        init = torch.as_tensor(log_std_init, dtype=torch.float32)
+        self.log_std = nn.Parameter(init.expand(action_dim).clone() if init.dim() == 0 else init.clone())
 
     def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         loc = self.head(self.backbone(obs))

@@ -62,6 +62,16 @@ def group_dims(env: TrackingEnv) -> dict[str, int]:
     return {k: spec[k].shape[-1] for k in spec.keys()}
 
 
+def initial_log_std(env: TrackingEnv, net_cfg, default: float) -> torch.Tensor:
+    """``(A,)`` initial log-std: ``default``, with the wrist commands at ``wrist_log_std_init`` when set."""
+    log_std = torch.full((env.action_dim,), float(default))
+    if net_cfg.get("wrist_log_std_init") is not None:
+        per_hand = 6 + env.n_joints
+        for h in range(len(env.sides)):
+            log_std[h * per_hand : h * per_hand + 6] = float(net_cfg.wrist_log_std_init)
+    return log_std
+
+
 def build_imitator_policy(env: TrackingEnv, net_cfg) -> Policy:
     """Gaussian actor and critic over the imitator's observation groups."""
     dims = group_dims(env)
@@ -71,7 +81,14 @@ def build_imitator_policy(env: TrackingEnv, net_cfg) -> Policy:
     actor_net = NormalizedInput(
         ObsConcat(obs_norm),
         # a small head: the first actions are near zero (no wrist force, mid-range joint targets)
-        GaussianPolicyNet(width, env.action_dim, net_cfg.encoder, net_cfg.trunk, net_cfg.log_std_init, head_gain=0.01),
+        GaussianPolicyNet(
+            width,
+            env.action_dim,
+            net_cfg.encoder,
+            net_cfg.trunk,
+            initial_log_std(env, net_cfg, net_cfg.log_std_init),
+            head_gain=0.01,
+        ),
     )
     critic_net = NormalizedInput(ObsConcat(obs_norm), ValueNet(width, net_cfg.encoder, net_cfg.trunk))
     return Policy(
@@ -95,8 +112,7 @@ def load_imitator(path: str | Path) -> tuple[NormalizedInput, dict]:
     net = meta["network"]
     width = sum(meta["dims"][g] for g in meta["groups"])
     policy = NormalizedInput(
-        ObsConcat(RunningNorm(width)),
-        GaussianPolicyNet(width, meta["action_dim"], net["encoder"], net["trunk"], net["log_std_init"]),
+        ObsConcat(RunningNorm(width)), GaussianPolicyNet(width, meta["action_dim"], net["encoder"], net["trunk"])
     )
     policy.load_state_dict(ck["actor_net"])
     return policy, meta
@@ -128,7 +144,12 @@ def build_residual_policy(env: TrackingEnv, net_cfg, imitator_paths: dict[str, s
     width = sum(dims[g] for g in groups)
     obs_norm = RunningNorm(width)
     residual = GaussianPolicyNet(
-        width + env.action_dim, env.action_dim, net_cfg.encoder, net_cfg.trunk, log_std_init=-1.0, head_gain=0.01
+        width + env.action_dim,
+        env.action_dim,
+        net_cfg.encoder,
+        net_cfg.trunk,
+        log_std_init=initial_log_std(env, net_cfg, -1.0),
+        head_gain=0.01,
     )
     actor_net = ResidualPolicyNet(imitators, len(IMITATOR_GROUPS), ObsConcat(obs_norm), residual)
     critic_net = NormalizedInput(ObsConcat(obs_norm), ValueNet(width, net_cfg.encoder, net_cfg.trunk))

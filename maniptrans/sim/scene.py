@@ -304,5 +304,9 @@ def _set_gains(scene: Scene, emb: Embodiment, sim: SimConfig) -> None:
         m.actuator_biasprm[h.joint_actuators, 2] = -kd
         mass = m.body_subtreemass[h.root_body]
         rot_inertia = np.diag(M)[h.dof_root][3:]
+        if sim.wrist.force_accel is not None:
+            m.actuator_gear[h.wrist_actuators[:3], :3] = np.eye(3) * sim.wrist.force_accel * mass
+        if sim.wrist.torque_accel is not None:
+            m.actuator_gear[h.wrist_actuators[3:], 3:6] = np.eye(3) * sim.wrist.torque_accel * rot_inertia.mean()
         m.dof_damping[h.dof_root.start : h.dof_root.start + 3] = sim.wrist.linear_damping * mass
         m.dof_damping[h.dof_root.start + 3 : h.dof_root.stop] = sim.wrist.angular_damping * rot_inertia
