@@ -72,6 +72,21 @@ def initial_log_std(env: TrackingEnv, net_cfg, default: float) -> torch.Tensor:
     return log_std
 
 
+def _with_critic(env: TrackingEnv, net_cfg, actor_net: nn.Module, obs_norm: RunningNorm, width: int, groups, dims):
+    """The :class:`Policy` of ``actor_net`` plus a critic over the same normalised observation groups."""
+    critic_net = NormalizedInput(ObsConcat(obs_norm), ValueNet(width, net_cfg.encoder, net_cfg.trunk))
+    return Policy(
+        build_actor(actor_net, groups, env.action_spec),
+        build_critic(critic_net, groups),
+        actor_net,
+        critic_net,
+        obs_norm,
+        RunningNorm(1),
+        groups,
+        dims,
+    )
+
+
 def build_imitator_policy(env: TrackingEnv, net_cfg) -> Policy:
     """Gaussian actor and critic over the imitator's observation groups."""
     dims = group_dims(env)
@@ -90,17 +105,7 @@ def build_imitator_policy(env: TrackingEnv, net_cfg) -> Policy:
             head_gain=0.01,
         ),
     )
-    critic_net = NormalizedInput(ObsConcat(obs_norm), ValueNet(width, net_cfg.encoder, net_cfg.trunk))
-    return Policy(
-        build_actor(actor_net, groups, env.action_spec),
-        build_critic(critic_net, groups),
-        actor_net,
-        critic_net,
-        obs_norm,
-        RunningNorm(1),
-        groups,
-        dims,
-    )
+    return _with_critic(env, net_cfg, actor_net, obs_norm, width, groups, dims)
 
 
 def load_imitator(path: str | Path) -> tuple[NormalizedInput, dict]:
@@ -152,17 +157,7 @@ def build_residual_policy(env: TrackingEnv, net_cfg, imitator_paths: dict[str, s
         head_gain=0.01,
     )
     actor_net = ResidualPolicyNet(imitators, len(IMITATOR_GROUPS), ObsConcat(obs_norm), residual)
-    critic_net = NormalizedInput(ObsConcat(obs_norm), ValueNet(width, net_cfg.encoder, net_cfg.trunk))
-    return Policy(
-        build_actor(actor_net, groups, env.action_spec),
-        build_critic(critic_net, groups),
-        actor_net,
-        critic_net,
-        obs_norm,
-        RunningNorm(1),
-        groups,
-        dims,
-    )
+    return _with_critic(env, net_cfg, actor_net, obs_norm, width, groups, dims)
 
 
 class TimedPolicy(nn.Module):
