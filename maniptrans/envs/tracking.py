@@ -14,6 +14,7 @@ import dataclasses
 import math
 
 import torch
+from omegaconf import OmegaConf
 from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
@@ -62,6 +63,9 @@ class TrackingEnv(EnvBase):
         objects_cfg=None,
         backend_cls=None,
     ):
+        # plain dataclasses: attribute access in the step loop stays cheap (no DictConfig lookups)
+        cfg = OmegaConf.to_object(cfg) if OmegaConf.is_config(cfg) else cfg
+        sim = OmegaConf.to_object(sim) if OmegaConf.is_config(sim) else sim
         self.task: Task = TASKS[cfg.task]
         self.cfg, self.sim_cfg = cfg, sim
         objects_cfg = objects_cfg or ObjectsConfig()
