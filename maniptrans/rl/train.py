@@ -305,11 +305,15 @@ def train(
         mean_reward = float(nxt["reward"].mean())
         done = nxt["done"]
         success = float(nxt["info", "success"][done].float().mean()) if done.any() else float("nan")
+        # frames an episode lasted when it ended (the learning signal per-step rewards hide: longer episodes reach
+        # harder frames)
+        episode_frames = float(nxt["info", "episode_steps"][done].float().mean()) if done.any() else float("nan")
         last = {
             "reward": mean_reward,
             "success_rate": success,
             "E_j_cm": float(nxt["info", "joint_error"].mean()) * 100,
             "E_ft_cm": float(nxt["info", "tip_error"].mean()) * 100,
+            "episode_frames": episode_frames,
             **stats,
         }
         sim_time = t_phase.totals.get("collect", 0.0)
