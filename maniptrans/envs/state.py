@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,6 +40,23 @@ class SimState:
     obj_ang_vel: torch.Tensor | None = None  # (N, K, 3)
     obj_com: torch.Tensor | None = None  # (N, K, 3) centre of mass (world)
     obj_mass: torch.Tensor | None = None  # (K,)
+
+    def rows(self, ids: torch.Tensor) -> SimState:
+        """The state of environments ``ids`` only."""
+        return SimState(
+            **{
+                f.name: (v if v is None or f.name == "obj_mass" else v[ids])
+                for f in dataclasses.fields(self)
+                for v in [getattr(self, f.name)]
+            }
+        )
+
+    def set_rows(self, ids: torch.Tensor, other: SimState) -> None:
+        """Write ``other`` (the state of environments ``ids``) into this state in place."""
+        for f in dataclasses.fields(self):
+            mine = getattr(self, f.name)
+            if mine is not None and f.name != "obj_mass":
+                mine[ids] = getattr(other, f.name)
 
 
 class StateReader:
@@ -80,27 +98,36 @@ class StateReader:
         self.obj_mass = torch.tensor([float(m.body_subtreemass[o.body]) for o in objs])
         self.dt_control = sim.timestep * sim.substeps
 
-    def points_at(self, b: SimBackend, bodies: torch.Tensor, offsets: torch.Tensor) -> torch.Tensor:
-        """World positions ``(N, H, P, 3)`` of points fixed to ``bodies`` ``(H, P)`` with ``offsets``."""
-        pos, quat = b.xpos[:, bodies].double(), b.xquat[:, bodies].double()
+    def points_at(
+        self, b: SimBackend, bodies: torch.Tensor, offsets: torch.Tensor, ids: torch.Tensor | None = None
+    ) -> torch.Tensor:
+        """World positions ``(N, H, P, 3)`` of points fixed to ``bodies`` ``(H, P)`` with ``offsets`` (rows
+        ``ids`` only when given)."""
+        xpos, xquat = (b.xpos, b.xquat) if ids is None else (b.xpos[ids], b.xquat[ids])
+        pos, quat = xpos[:, bodies].double(), xquat[:, bodies].double()
         return pos + quat_apply(quat, offsets.to(pos).expand_as(pos))
 
-    def read(self, b: SimBackend, prev_points: torch.Tensor | None) -> SimState:
+    def read(self, b: SimBackend, prev_points: torch.Tensor | None, ids: torch.Tensor | None = None) -> SimState:
         """Gather the state after a step (or a reset) from backend ``b``.
 
         Args:
             b: the backend.
-            prev_points: ``(N, H, P, 3)`` body points one control step earlier, for their velocities; None gives
-                zero velocities.
+            prev_points: ``(N, H, P, 3)`` body points one control step earlier (rows ``ids`` when given), for their
+                velocities; None gives zero velocities.
+            ids: read only these simulations (``(K,)``); all when None.
         """
-        qpos, qvel, ctrl = b.qpos.double(), b.qvel.double(), b.ctrl.double()  # float32 on the GPU backend
+
+        def rows(x: torch.Tensor) -> torch.Tensor:
+            return (x if ids is None else x[ids]).double()  # float32 on the GPU backend
+
+        qpos, qvel, ctrl = rows(b.qpos), rows(b.qvel), rows(b.ctrl)
         root_q = qpos[:, self.qpos_root]
         root_v = qvel[:, self.dof_root]
         quat = root_q[..., 3:]
-        points = self.points_at(b, self.point_body, self.point_offset)
+        points = self.points_at(b, self.point_body, self.point_offset, ids)
         pv = torch.zeros_like(points) if prev_points is None else (points - prev_points) / self.dt_control
         wrist_cmd = ctrl[:, self.wrist_act]
-        sd = b.sensordata.double()
+        sd = rows(b.sensordata)
         if self.contact_sensors.shape[-1]:
             adr = self.contact_sensors[..., None] + torch.arange(1, 4)  # (H, 5, K, 3)
             contact = sd[:, adr].sum(-2)  # sum over objects -> (N, H, 5, 3)
@@ -115,8 +142,8 @@ class StateReader:
             dq=qvel[:, self.dof_joints],
             points=points,
             points_vel=pv,
-            tips=self.points_at(b, self.tip_body, self.tip_offset),
-            joint_torque=b.actuator_force[:, self.joint_act].double(),
+            tips=self.points_at(b, self.tip_body, self.tip_offset, ids),
+            joint_torque=rows(b.actuator_force)[:, self.joint_act],
             wrist_force=wrist_cmd[..., :3] * self.force_gear,
             wrist_torque=wrist_cmd[..., 3:] * self.torque_gear,
             contact_force=contact,
@@ -126,6 +153,6 @@ class StateReader:
             state.obj_pos, state.obj_quat = oq[..., :3], oq[..., 3:]
             state.obj_lin_vel = ov[..., :3]
             state.obj_ang_vel = quat_apply(oq[..., 3:], ov[..., 3:])
-            state.obj_com = b.xipos[:, self.obj_body].double()
+            state.obj_com = rows(b.xipos)[:, self.obj_body]
             state.obj_mass = self.obj_mass
         return state

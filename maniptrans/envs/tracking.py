@@ -281,13 +281,15 @@ class TrackingEnv(EnvBase):
         self.backend.reset(ids, qpos, qvel)
         self._write_ctrl(ids)
         self.needs_reset[ids] = False
-        # body-point velocities start at the reference ones
-        points = r.points_at(self.backend, r.point_body, r.point_offset)
-        if self.prev_points is None:
-            self.prev_points = points.clone()
-        self.prev_points[ids] = points[ids] - self.bank.points_vel[s, t].double() * self.dt
-        self.state = r.read(self.backend, self.prev_points)
-        self.prev_points = self.state.points.clone()
+        # read the reset envs only; their body-point velocities start at the reference ones
+        points = r.points_at(self.backend, r.point_body, r.point_offset, ids)
+        new = r.read(self.backend, points - self.bank.points_vel[s, t].double() * self.dt, ids)
+        if self.state is None or len(ids) == self.cfg.num_envs:
+            self.state = new if len(ids) == self.cfg.num_envs else r.read(self.backend, None)
+            self.prev_points = self.state.points.clone()
+        else:
+            self.state.set_rows(ids, new)
+            self.prev_points[ids] = new.points
 
     def _write_ctrl(self, ids: torch.Tensor | None = None) -> None:
         r = self.reader
