@@ -182,6 +182,7 @@ class TrackingEnv(EnvBase):
         self.diverged_total = 0
         self.generator = torch.Generator().manual_seed(self.cfg.seed)
         self.state: SimState | None = None
+        self._last: TensorDict | None = None  # the last outputs (observations, reward terms, info)
 
     def _make_specs(self) -> None:
         N = self.cfg.num_envs
@@ -223,11 +224,12 @@ class TrackingEnv(EnvBase):
         )
 
     # ------------------------------------------------------------------ reference
-    def _ref(self, t: torch.Tensor) -> dict[str, torch.Tensor]:
-        ref = self.bank.frame(self.seq, t)
-        tc = torch.minimum(t, self.bank.length[self.seq] - 1)
-        ref["root_pos"] = self.bank.root_pos[self.seq, tc]
-        ref["root_quat"] = self.bank.root_quat[self.seq, tc]
+    def _ref(self, t: torch.Tensor, seq: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
+        seq = self.seq if seq is None else seq
+        ref = self.bank.frame(seq, t)
+        tc = torch.minimum(t, self.bank.length[seq] - 1)
+        ref["root_pos"] = self.bank.root_pos[seq, tc]
+        ref["root_quat"] = self.bank.root_quat[seq, tc]
         return {k: v.double() for k, v in ref.items()}
 
     # ------------------------------------------------------------------ reset
@@ -306,8 +308,15 @@ class TrackingEnv(EnvBase):
             mask = tensordict["_reset"].reshape(-1)
         else:
             mask = torch.ones(self.cfg.num_envs, dtype=torch.bool)
-        self._reset_envs((mask | self.needs_reset).nonzero().flatten())
-        out = self._output(obs=self._observations())
+        ids = (mask | self.needs_reset).nonzero().flatten()
+        self._reset_envs(ids)
+        if self._last is None or len(ids) == self.cfg.num_envs:
+            out = self._output(obs=self._observations())
+        else:  # the other envs keep the outputs of their last step
+            out = self._last.clone()
+            if len(ids):
+                out[ids] = self._output(self._observations(ids), ids=ids)
+        self._last = out.clone()  # our own copy: TorchRL may write into what we return
         false = torch.zeros(self.cfg.num_envs, 1, dtype=torch.bool)
         out.update({"done": false, "terminated": false.clone(), "truncated": false.clone()})
         return out
@@ -375,6 +384,7 @@ class TrackingEnv(EnvBase):
         if diverged.any():  # the state of a diverged env is garbage until its reset: keep it out of the batch
             obs = {k: torch.where(diverged[:, None], torch.zeros_like(v), v) for k, v in obs.items()}
         out = self._output(obs, terms, success, diverged, fails, ref)
+        self._last = out.clone()
         out.update(
             {
                 "reward": reward.float()[:, None],
@@ -399,31 +409,40 @@ class TrackingEnv(EnvBase):
         )
         return {name: fn(s, ref, p) for name, fn in self.task.terminations.items()}
 
-    def _observations(self) -> dict[str, torch.Tensor]:
-        ref = self._ref(self.t + 1)
-        return {
-            k: torch.nan_to_num(fn(self.state, ref, self.obs_ctx)).float() for k, fn in self.task.observations.items()
-        }
+    def _observations(self, ids: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
+        """Observation groups of every env, or of envs ``ids`` only."""
+        if ids is None:
+            state, ref, ctx = self.state, self._ref(self.t + 1), self.obs_ctx
+        else:
+            state, ref = self.state.rows(ids), self._ref(self.t[ids] + 1, self.seq[ids])
+            ctx = ObsContext(bps=self.obs_ctx.bps, gravity=self.obs_ctx.gravity[ids])
+        return {k: torch.nan_to_num(fn(state, ref, ctx)).float() for k, fn in self.task.observations.items()}
 
-    def _output(self, obs, terms=None, success=None, diverged=None, fails=None, ref=None) -> TensorDict:
-        N = self.cfg.num_envs
+    def _output(
+        self, obs, terms=None, success=None, diverged=None, fails=None, ref=None, ids: torch.Tensor | None = None
+    ) -> TensorDict:
+        """The non-MDP outputs (observations, reward terms, info) of every env, or of envs ``ids`` only."""
+        rows = slice(None) if ids is None else ids
+        N = self.cfg.num_envs if ids is None else len(ids)
+        state = self.state if ids is None else self.state.rows(ids)
+        t, seq = self.t[rows], self.seq[rows]
         zeros = torch.zeros(N, 1, dtype=torch.bool)
         term_names = list(self.task.rewards) + list(self.reward_params.group_names)
         terms = terms or {k: torch.zeros(N) for k in term_names}
-        ref = ref if ref is not None else self._ref(self.t)  # tracking errors (m) at the current frame
-        joint_err = (self.state.points - ref["points"]).norm(dim=-1).mean((-1, -2))
-        tip_err = (self.state.tips - ref["tips"]).norm(dim=-1).mean((-1, -2))
+        ref = ref if ref is not None else self._ref(t, seq)  # tracking errors (m) at the current frame
+        joint_err = (state.points - ref["points"]).norm(dim=-1).mean((-1, -2))
+        tip_err = (state.tips - ref["tips"]).norm(dim=-1).mean((-1, -2))
         if self.num_objects:  # m and rad, mean over objects
-            obj_pos_err = (self.state.obj_pos - ref["obj_pos"]).norm(dim=-1).mean(-1)
-            obj_rot_err = quat_angle(self.state.obj_quat, ref["obj_quat"]).mean(-1)
+            obj_pos_err = (state.obj_pos - ref["obj_pos"]).norm(dim=-1).mean(-1)
+            obj_rot_err = quat_angle(state.obj_quat, ref["obj_quat"]).mean(-1)
         else:
             obj_pos_err = obj_rot_err = torch.zeros(N, dtype=torch.float64)
         info = {
             "success": zeros if success is None else success[:, None],
             "diverged": zeros if diverged is None else diverged[:, None],
-            "frame": self.t[:, None].clone(),
-            "episode_steps": self.steps[:, None].clone(),
-            "sequence": self.seq[:, None].clone(),
+            "frame": t[:, None].clone(),
+            "episode_steps": self.steps[rows][:, None].clone(),
+            "sequence": seq[:, None].clone(),
             "joint_error": torch.nan_to_num(joint_err, nan=1.0).float()[:, None],
             "tip_error": torch.nan_to_num(tip_err, nan=1.0).float()[:, None],
             "object_pos_error": obj_pos_err.float()[:, None],
