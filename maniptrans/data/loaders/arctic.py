@@ -34,6 +34,7 @@ import torch
 import trimesh
 
 from maniptrans.data.loaders import register_loader
+from maniptrans.data.loaders.files import find_sequence_files
 from maniptrans.data.mano_model import (
     ManoModel,
     RawHand,
@@ -45,7 +46,6 @@ from maniptrans.data.mano_model import (
     lowest_point,
     rotate_world,
     rotvec_matrix,
-    sequence_selected,
     unwrap,
     up_axis_from_body,
     up_rotation,
@@ -73,20 +73,14 @@ def find_arctic_files(path: str | Path, patterns: list[str] | None = None) -> li
     Raises:
         FileNotFoundError: ``path`` does not exist or holds no (matching) sequence.
     """
-    root = Path(path).expanduser()
-    if not root.exists():
-        raise FileNotFoundError(f"ARCTIC path {root} does not exist (data.path)")
-    if root.is_file():
-        files = [root]
-    else:
-        files = sorted(p for p in root.rglob("*.mano.npy") if SUBJECT_DIR.match(p.parent.name))
-    files = [f for f in files if sequence_selected(arctic_name(f), patterns)]
-    if not files:
-        raise FileNotFoundError(
-            f"no ARCTIC sequence (raw_seqs/s<k>/<object>_<action>_<nn>.mano.npy) under {root}"
-            + (f" matching {list(patterns)}" if patterns else "")
-        )
-    return files
+    return find_sequence_files(
+        path,
+        patterns,
+        "ARCTIC",
+        "raw_seqs/s<k>/<object>_<action>_<nn>.mano.npy",
+        lambda root: sorted(p for p in root.rglob("*.mano.npy") if SUBJECT_DIR.match(p.parent.name)),
+        lambda f: [arctic_name(f)],
+    )
 
 
 def find_object_template(obj: str, mano_npy: Path, object_mesh_dir: str | Path | None) -> Path:

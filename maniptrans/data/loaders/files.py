@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import fnmatch
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 
 
@@ -37,5 +37,40 @@ def select_files(path: str | None, patterns: Iterable[str], suffixes: Iterable[s
     if not files:
         raise FileNotFoundError(
             f"'{key}': no {'/'.join(suffixes)} files in {root}" + (f" matching {patterns}" if patterns else "")
+        )
+    return files
+
+
+def find_sequence_files(
+    path: str | Path,
+    patterns: Iterable[str] | None,
+    dataset: str,
+    layout: str,
+    list_folder: Callable[[Path], list[Path]],
+    names: Callable[[Path], list[str]],
+) -> list[Path]:
+    """Sequence files of a dataset: ``path`` itself when it is a file, else ``list_folder(path)``, filtered.
+
+    Args:
+        path: a sequence file or a dataset folder.
+        patterns: names or glob patterns (see :func:`maniptrans.data.mano_model.sequence_selected`); empty keeps all.
+        dataset: dataset name, for messages.
+        layout: the expected layout, for messages (e.g. ``s<k>/<object>_<intent>_<n>.npz``).
+        list_folder: ``folder -> candidate files`` (sorted).
+        names: ``file -> the sequence names it may be selected by``.
+
+    Raises:
+        FileNotFoundError: ``path`` does not exist or holds no (matching) sequence.
+    """
+    from maniptrans.data.mano_model import sequence_selected
+
+    root = Path(path).expanduser()
+    if not root.exists():
+        raise FileNotFoundError(f"{dataset} path {root} does not exist (data.path)")
+    files = [root] if root.is_file() else list_folder(root)
+    files = [f for f in files if any(sequence_selected(n, patterns) for n in names(f))]
+    if not files:
+        raise FileNotFoundError(
+            f"no {dataset} sequence ({layout}) under {root}" + (f" matching {list(patterns)}" if patterns else "")
         )
     return files

@@ -33,6 +33,7 @@ import torch
 import trimesh
 
 from maniptrans.data.loaders import register_loader
+from maniptrans.data.loaders.files import find_sequence_files
 from maniptrans.data.mano_model import (
     ManoModel,
     RawHand,
@@ -45,7 +46,6 @@ from maniptrans.data.mano_model import (
     resolve_file,
     rotate_world,
     rotvec_matrix,
-    sequence_selected,
     unwrap,
     up_axis_from_body,
     up_rotation,
@@ -67,20 +67,14 @@ def find_grab_files(path: str | Path, patterns: list[str] | None = None) -> list
     Raises:
         FileNotFoundError: ``path`` does not exist or holds no (matching) sequence.
     """
-    root = Path(path).expanduser()
-    if not root.exists():
-        raise FileNotFoundError(f"GRAB path {root} does not exist (data.path)")
-    if root.is_file():
-        files = [root]
-    else:
-        files = sorted(p for p in root.rglob("*.npz") if SUBJECT_DIR.match(p.parent.name))
-    files = [f for f in files if sequence_selected(grab_name(f), patterns)]
-    if not files:
-        raise FileNotFoundError(
-            f"no GRAB sequence (s<k>/<object>_<intent>_<n>.npz) under {root}"
-            + (f" matching {list(patterns)}" if patterns else "")
-        )
-    return files
+    return find_sequence_files(
+        path,
+        patterns,
+        "GRAB",
+        "s<k>/<object>_<intent>_<n>.npz",
+        lambda root: sorted(p for p in root.rglob("*.npz") if SUBJECT_DIR.match(p.parent.name)),
+        lambda f: [grab_name(f)],
+    )
 
 
 def grab_name(npz: Path) -> str:

@@ -33,6 +33,7 @@ import numpy as np
 import torch
 
 from maniptrans.data.loaders import register_loader
+from maniptrans.data.loaders.files import find_sequence_files
 from maniptrans.data.mano_model import (
     ManoModel,
     RawHand,
@@ -44,7 +45,6 @@ from maniptrans.data.mano_model import (
     lowest_point,
     quat_pose_to_axis_angle,
     rotate_world,
-    sequence_selected,
     up_axis_from_body,
     up_rotation,
 )
@@ -101,21 +101,14 @@ def find_oakink2_files(path: str | Path, patterns: list[str] | None = None) -> l
     Raises:
         FileNotFoundError: ``path`` does not exist or holds no (matching) sequence.
     """
-    root = Path(path).expanduser()
-    if not root.exists():
-        raise FileNotFoundError(f"OakInk-V2 path {root} does not exist (data.path)")
-    if root.is_file():
-        files = [root]
-    else:
+
+    def list_folder(root: Path) -> list[Path]:
         folder = root / "anno_preview" if (root / "anno_preview").is_dir() else root
-        files = sorted(folder.glob("*.pkl"))
-    files = [f for f in files if sequence_selected(f.stem, patterns) or sequence_selected(_key(f), patterns)]
-    if not files:
-        raise FileNotFoundError(
-            f"no OakInk-V2 annotation (anno_preview/<seq>.pkl) under {root}"
-            + (f" matching {list(patterns)}" if patterns else "")
-        )
-    return files
+        return sorted(folder.glob("*.pkl"))
+
+    return find_sequence_files(
+        path, patterns, "OakInk-V2", "anno_preview/<seq>.pkl", list_folder, lambda f: [f.stem, _key(f)]
+    )
 
 
 def _key(pkl: Path) -> str:
