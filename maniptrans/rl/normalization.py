@@ -36,8 +36,9 @@ class RunningNorm(nn.Module):
         delta = mean - self.mean
         total = self.count + n
         self.mean += delta * n / total
-        self.var = (self.var * self.count + var * n + delta**2 * self.count * n / total) / total
-        self.count = total
+        # in place: TorchRL losses hold these buffers by reference (a reassigned buffer would go stale there)
+        self.var.copy_((self.var * self.count + var * n + delta**2 * self.count * n / total) / total)
+        self.count.copy_(total)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         """Normalise ``x`` ``(..., dim)``."""
