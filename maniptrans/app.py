@@ -183,7 +183,7 @@ def residual_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     """Train a residual policy (stage 2) on one sequence of ``cfg.data`` on top of frozen imitators."""
     from maniptrans.data.loaders import load_data
     from maniptrans.envs.tracking import TrackingEnv
-    from maniptrans.rl.train import build_residual_policy, train
+    from maniptrans.rl.train import RESIDUAL_BASES, build_residual_policy, train
 
     emb = load_embodiment_from_cfg(cfg)
     seqs = load_data(cfg.data)
@@ -196,16 +196,31 @@ def residual_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
         )
     seq = chosen[0]
     inits = _env_inits(emb, [seq], seq.sides)
-    env = TrackingEnv(emb, [seq], cfg.stage.env, cfg.sim, seq.sides, inits, cfg.objects)
+    base = cfg.stage.base
+    env_cfg = cfg.stage.env
+    if base == "retarget":  # the residual corrects the retargeted action, which the env then observes
+        env_cfg = OmegaConf.merge(env_cfg, {"task": "residual_retarget"})
+    env = TrackingEnv(emb, [seq], env_cfg, cfg.sim, seq.sides, inits, cfg.objects)
     paths = {"right": cfg.stage.imitator_ckpt.right, "left": cfg.stage.imitator_ckpt.left}
-    policy = build_residual_policy(env, cfg.algo.network, paths)
+    if base != "imitator":
+        paths = {}
+    policy = build_residual_policy(env, cfg.algo.network, paths, base=base)
     algo = OmegaConf.merge(cfg.algo, {"warmup_epochs": max(cfg.algo.warmup_epochs, cfg.stage.warmup_epochs)})
-    eval_cfg = OmegaConf.merge(cfg.stage.env, {"training": False, "num_envs": 1})
+    eval_cfg = OmegaConf.merge(env_cfg, {"training": False, "num_envs": 1})
 
     def eval_env():
         return TrackingEnv(emb, [seq], eval_cfg, cfg.sim, seq.sides, inits, cfg.objects)
 
-    meta = {"task": "residual", "embodiment": emb.name, "sides": seq.sides, "sequence": seq.name, "imitators": paths}
+    meta = {
+        "task": "residual",
+        "env_task": env.task.name,
+        "base": base,
+        "method": RESIDUAL_BASES[base],
+        "embodiment": emb.name,
+        "sides": seq.sides,
+        "sequence": seq.name,
+        "imitators": paths,
+    }
     result = train(
         env,
         policy,

@@ -489,6 +489,9 @@ class ResidualStageConfig(TrainStageConfig):
     imitator_ckpt: ImitatorCheckpoints = field(default_factory=ImitatorCheckpoints)
     sequence: str | None = None  # name of the sequence in ``data`` to train on (default: the first with objects)
     warmup_epochs: int = 10  # linear learning-rate warm-up from 1e-6 (iterations)
+    # what the residual corrects: imitator (ManipTrans), retarget (the Retarget+Residual baseline: the retargeted
+    # action, observed through env task residual_retarget) or none (the RL-Only baseline: no imitator)
+    base: str = "imitator"
 
 
 # --------------------------------------------------------------------------------------------- stages

@@ -11,7 +11,10 @@ from dataclasses import dataclass
 import torch
 
 from maniptrans.envs.state import SimState
-from maniptrans.geometry import quat_conj, quat_mul
+from maniptrans.geometry import quat_conj, quat_mul, quat_to_rotvec
+
+# wrist PD of the retargeted action, in wrist-command units: kp 1/m, kd s/m, kp 1/rad, kd s/rad
+RETARGET_WRIST_GAINS = (30.0, 3.0, 3.0, 0.3)
 
 
 @dataclass
@@ -21,10 +24,12 @@ class ObsContext:
     Attributes:
         bps: ``(K, 128)`` BPS code of each object (m), or None.
         gravity: ``(N,)`` current gravity magnitude per env (m/s^2).
+        joint_limits: ``(H, n, 2)`` joint limits (rad), for actions in [-1, 1].
     """
 
     bps: torch.Tensor | None = None
     gravity: torch.Tensor | None = None
+    joint_limits: torch.Tensor | None = None  # (H, n, 2) rad
 
 
 def _flat(x: torch.Tensor) -> torch.Tensor:
@@ -112,5 +117,24 @@ def object_target(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
     return torch.cat([_flat(per_obj), _flat(per_hand)], -1)
 
 
+def retarget_action(
+    s: SimState, r: dict, c: ObsContext, gains: tuple[float, float, float, float] = RETARGET_WRIST_GAINS
+) -> torch.Tensor:
+    """The action that replays retargeting (the Retarget-Only baseline; the base of Retarget+Residual), per hand
+    ``[wrist force (3), wrist torque (3), joints (n)]`` in action units.
+
+    Joints: the retargeted angles of the next frame ``r["q"]`` mapped to [-1, 1] by the joint limits. Wrist:
+    ``kp (p_ref - p) - kd v`` and ``kr rotvec(q_ref q^-1) - kw w`` towards the retargeted root pose of the next
+    frame (``r["root_pos"]``, ``r["root_quat"]``), clamped to [-1, 1].
+    """
+    kp, kd, kr, kw = gains
+    lo, hi = c.joint_limits[..., 0].to(s.q), c.joint_limits[..., 1].to(s.q)
+    joints = (2 * (r["q"] - lo) / (hi - lo).clamp_min(1e-9) - 1).clamp(-1, 1)
+    force = kp * (r["root_pos"] - s.root_pos) - kd * s.root_lin_vel
+    torque = kr * quat_to_rotvec(quat_mul(r["root_quat"], quat_conj(s.root_quat))) - kw * s.root_ang_vel
+    return _flat(torch.cat([torch.cat([force, torque], -1).clamp(-1, 1), joints], -1))
+
+
 IMITATOR_OBSERVATIONS = {"proprio": proprioception, "privileged": privileged, "target": hand_target}
 RESIDUAL_OBSERVATIONS = {"object_privileged": object_privileged, "object_target": object_target}
+RETARGET_OBSERVATIONS = {"retarget_action": retarget_action}

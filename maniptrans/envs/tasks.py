@@ -6,7 +6,7 @@ import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from maniptrans.envs.observations import IMITATOR_OBSERVATIONS, RESIDUAL_OBSERVATIONS
+from maniptrans.envs.observations import IMITATOR_OBSERVATIONS, RESIDUAL_OBSERVATIONS, RETARGET_OBSERVATIONS
 from maniptrans.envs.rewards import IMITATOR_TERMS, RESIDUAL_TERMS
 from maniptrans.envs.terminations import IMITATOR_TERMINATIONS, RESIDUAL_TERMINATIONS
 
@@ -61,4 +61,6 @@ RESIDUAL = IMITATOR.extend(
     needs_objects=True,
     init_noise=False,
 )
-TASKS: dict[str, Task] = {"imitator": IMITATOR, "residual": RESIDUAL}
+# Retarget+Residual: the residual task plus the retargeted action as an observation (the residual's base)
+RESIDUAL_RETARGET = RESIDUAL.extend("residual_retarget", RETARGET_OBSERVATIONS)
+TASKS: dict[str, Task] = {"imitator": IMITATOR, "residual": RESIDUAL, "residual_retarget": RESIDUAL_RETARGET}

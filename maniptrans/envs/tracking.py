@@ -135,7 +135,9 @@ class TrackingEnv(EnvBase):
         if objs:
             enc = BPSEncoder(objects_cfg.bps_points, objects_cfg.bps_radius, objects_cfg.surface_samples)
             bps = torch.stack([enc.encode(o.mesh) for o in objs]).double()
-        self.obs_ctx = ObsContext(bps=bps, gravity=torch.full((self.cfg.num_envs,), 9.81, dtype=torch.float64))
+        self.obs_ctx = ObsContext(
+            bps=bps, gravity=torch.full((self.cfg.num_envs,), 9.81, dtype=torch.float64), joint_limits=self.limits
+        )
         self.alpha = self.cfg.action_alpha
         self.action_dim = H * (6 + self.n_joints)
         self.dt = self.sim_cfg.timestep * self.sim_cfg.substeps
@@ -230,6 +232,7 @@ class TrackingEnv(EnvBase):
         tc = torch.minimum(t, self.bank.length[seq] - 1)
         ref["root_pos"] = self.bank.root_pos[seq, tc]
         ref["root_quat"] = self.bank.root_quat[seq, tc]
+        ref["q"] = self.bank.init_q[seq, tc]  # retargeted joint angles
         return {k: v.double() for k, v in ref.items()}
 
     # ------------------------------------------------------------------ reset
@@ -415,7 +418,7 @@ class TrackingEnv(EnvBase):
             state, ref, ctx = self.state, self._ref(self.t + 1), self.obs_ctx
         else:
             state, ref = self.state.rows(ids), self._ref(self.t[ids] + 1, self.seq[ids])
-            ctx = ObsContext(bps=self.obs_ctx.bps, gravity=self.obs_ctx.gravity[ids])
+            ctx = dataclasses.replace(self.obs_ctx, gravity=self.obs_ctx.gravity[ids])
         return {k: torch.nan_to_num(fn(state, ref, ctx)).float() for k, fn in self.task.observations.items()}
 
     def _output(

@@ -1,4 +1,8 @@
-"""The residual policy: a frozen imitator per hand plus a learned correction (REFERENCE.md section 3)."""
+"""The residual policy: a base action plus a learned correction (REFERENCE.md section 3).
+
+The base is what the correction is added to: the frozen imitators (ManipTrans), the retargeted action
+(the Retarget+Residual baseline) or nothing (the RL-Only baseline: the residual-stage rewards trained from scratch).
+"""
 
 from __future__ import annotations
 
@@ -35,40 +39,64 @@ class FrozenImitator(nn.Module):
         return self
 
 
-class ResidualPolicyNet(nn.Module):
-    """``(imitator groups..., residual groups...) -> (loc, scale)`` with ``loc = imitator + 2 tanh(residual)``.
+class ImitatorBase(nn.Module):
+    """The frozen imitators' actions ``(B, A)``, hands concatenated; they read the first ``n_groups`` groups."""
 
-    The residual network sees every observation group (normalised) and the imitator's action; its head starts
+    def __init__(self, imitators: list[FrozenImitator], n_groups: int):
+        super().__init__()
+        self.imitators, self.n_groups = nn.ModuleList(imitators), n_groups
+
+    def forward(self, *groups: torch.Tensor) -> torch.Tensor:
+        return torch.cat([im(*groups[: self.n_groups]) for im in self.imitators], -1)
+
+
+class GroupBase(nn.Module):
+    """An observation group used as the base action as it is (e.g. ``retarget_action``, ``(B, A)``)."""
+
+    def __init__(self, index: int):
+        super().__init__()
+        self.index = index
+
+    def forward(self, *groups: torch.Tensor) -> torch.Tensor:
+        return groups[self.index]
+
+
+class ZeroBase(nn.Module):
+    """No base: zeros ``(B, A)``."""
+
+    def __init__(self, action_dim: int):
+        super().__init__()
+        self.action_dim = action_dim
+
+    def forward(self, *groups: torch.Tensor) -> torch.Tensor:
+        return groups[0].new_zeros(groups[0].shape[0], self.action_dim)
+
+
+class ResidualPolicyNet(nn.Module):
+    """``(observation groups...) -> (loc, scale)`` with ``loc = base + 2 tanh(residual / 2)``.
+
+    The residual network sees every observation group (normalised) and the base action; its head starts
     near zero (gain ``head_gain``, e.g. 0.01) and its log-std at ``log_std_init`` (-1). The environment clamps the
     joint part of the sum to [-1, 1]; the wrist parts add up.
 
     Args:
-        imitators: one :class:`FrozenImitator` per hand, in the env's side order.
-        n_imitator_groups: how many of the input groups are the imitator's (they come first).
+        base: groups -> ``(B, A)`` base action (:class:`ImitatorBase`, :class:`GroupBase`, :class:`ZeroBase`).
         concat: normaliser over all groups.
-        residual: the correction network (obs + imitator action -> residual loc).
+        residual: the correction network (obs + base action -> residual loc).
         scale: residual bound (2).
     """
 
-    def __init__(
-        self,
-        imitators: list[FrozenImitator],
-        n_imitator_groups: int,
-        concat: ObsConcat,
-        residual: GaussianPolicyNet,
-        scale: float = 2.0,
-    ):
+    def __init__(self, base: nn.Module, concat: ObsConcat, residual: GaussianPolicyNet, scale: float = 2.0):
         super().__init__()
-        self.imitators = nn.ModuleList(imitators)
-        self.n_imitator_groups, self.concat, self.residual, self.scale = n_imitator_groups, concat, residual, scale
+        self.base, self.concat, self.residual, self.scale = base, concat, residual, scale
 
-    def imitator_action(self, *groups: torch.Tensor) -> torch.Tensor:
-        """``(B, A)`` the frozen imitators' actions, hands concatenated."""
+    def base_action(self, *groups: torch.Tensor) -> torch.Tensor:
+        """``(B, A)`` the base action (no gradient)."""
         with torch.no_grad():
-            return torch.cat([im(*groups[: self.n_imitator_groups]) for im in self.imitators], -1)
+            return self.base(*groups)
 
     def forward(self, *groups: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        base = self.imitator_action(*groups)
+        base = self.base_action(*groups)
         obs = torch.cat([self.concat(*groups), base], -1)
         res, scale = self.residual(obs)
         return base + self.scale * torch.tanh(res / self.scale), scale

@@ -36,7 +36,7 @@ from maniptrans.rl.networks import (
 )
 from maniptrans.rl.normalization import RunningNorm
 from maniptrans.rl.ppo import PPO, Timer
-from maniptrans.rl.residual import FrozenImitator, ResidualPolicyNet
+from maniptrans.rl.residual import FrozenImitator, GroupBase, ImitatorBase, ResidualPolicyNet, ZeroBase
 
 log = logging.getLogger(__name__)
 IMITATOR_GROUPS = ("proprio", "privileged", "target")
@@ -123,10 +123,11 @@ def load_imitator(path: str | Path) -> tuple[NormalizedInput, dict]:
     return policy, meta
 
 
-def build_residual_policy(env: TrackingEnv, net_cfg, imitator_paths: dict[str, str]) -> Policy:
-    """Frozen imitators (one per env side, from ``imitator_paths``) plus a residual actor and a critic."""
-    dims = group_dims(env)
-    groups = [g for g in IMITATOR_GROUPS if g in dims] + [g for g in dims if g not in IMITATOR_GROUPS]
+RESIDUAL_BASES = {"imitator": "maniptrans", "retarget": "retarget_residual", "none": "rl_only"}  # base -> method
+
+
+def _frozen_imitators(env: TrackingEnv, imitator_paths: dict[str, str], dims: dict[str, int]) -> list[FrozenImitator]:
+    """One frozen imitator per env side, checked against the env (embodiment, observation widths)."""
     H = len(env.sides)
     imitators = []
     for h, side in enumerate(env.sides):
@@ -146,6 +147,36 @@ def build_residual_policy(env: TrackingEnv, net_cfg, imitator_paths: dict[str, s
                     f"the env's is {dims[g] // H} per hand"
                 )
         imitators.append(FrozenImitator(policy, h, H))
+    return imitators
+
+
+def build_residual_policy(
+    env: TrackingEnv, net_cfg, imitator_paths: dict[str, str] | None = None, base: str = "imitator"
+) -> Policy:
+    """A residual actor on top of a base action, and a critic.
+
+    Args:
+        env: the residual-task env (``residual_retarget`` for ``base="retarget"``).
+        net_cfg: network sizes.
+        imitator_paths: imitator checkpoint per side (``base="imitator"`` only).
+        base: ``"imitator"`` (ManipTrans: frozen imitators, one per side), ``"retarget"`` (Retarget+Residual: the
+            env's ``retarget_action`` observation) or ``"none"`` (RL-Only: the correction alone).
+    """
+    if base not in RESIDUAL_BASES:
+        raise ValueError(f"residual base '{base}': expected one of {sorted(RESIDUAL_BASES)}")
+    dims = group_dims(env)
+    groups = [g for g in IMITATOR_GROUPS if g in dims] + [g for g in dims if g not in IMITATOR_GROUPS]
+    if base == "imitator":
+        base_net = ImitatorBase(_frozen_imitators(env, imitator_paths or {}, dims), len(IMITATOR_GROUPS))
+    elif base == "retarget":
+        if "retarget_action" not in dims:
+            raise ValueError(
+                f"base 'retarget' needs the env's 'retarget_action' observation (env.task=residual_retarget); "
+                f"task '{env.task.name}' has {sorted(dims)}"
+            )
+        base_net = GroupBase(groups.index("retarget_action"))
+    else:
+        base_net = ZeroBase(env.action_dim)
     width = sum(dims[g] for g in groups)
     obs_norm = RunningNorm(width)
     residual = GaussianPolicyNet(
@@ -156,7 +187,7 @@ def build_residual_policy(env: TrackingEnv, net_cfg, imitator_paths: dict[str, s
         log_std_init=initial_log_std(env, net_cfg, -1.0),
         head_gain=0.01,
     )
-    actor_net = ResidualPolicyNet(imitators, len(IMITATOR_GROUPS), ObsConcat(obs_norm), residual)
+    actor_net = ResidualPolicyNet(base_net, ObsConcat(obs_norm), residual)
     return _with_critic(env, net_cfg, actor_net, obs_norm, width, groups, dims)
 
 

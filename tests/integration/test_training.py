@@ -78,9 +78,9 @@ def test_imitator_then_residual(tmp_path: Path):
     td = renv.reset()
     net = rpol.actor_net
     groups = [td["observation", g] for g in rpol.groups]
-    assert torch.allclose(net(*groups)[0], net.imitator_action(*groups), atol=0.05)
-    frozen = [p.clone() for p in net.imitators.parameters()]
+    assert torch.allclose(net(*groups)[0], net.base_action(*groups), atol=0.05)
+    frozen = [p.clone() for p in net.base.parameters()]
     rstage = OmegaConf.structured(ResidualStageConfig(total_frames=8 * 8 * 2, checkpoint_every=1))
     res3 = run(renv, rpol, rstage, tmp_path / "residual", {"task": "residual", "embodiment": "mano"})
     assert res3["iterations"] == 2
-    assert all(torch.equal(a, b) for a, b in zip(frozen, net.imitators.parameters(), strict=True))
+    assert all(torch.equal(a, b) for a, b in zip(frozen, net.base.parameters(), strict=True))
