@@ -240,6 +240,14 @@ def residual_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     return result
 
 
+@register_stage("evaluate")
+def evaluate_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
+    """Deterministic rollouts of each method (baselines, trained checkpoints), scored like the paper's Table 1."""
+    from maniptrans.eval.evaluate import run_evaluation
+
+    return run_evaluation(cfg, run_dir, load_embodiment_from_cfg(cfg))
+
+
 def run(cfg: DictConfig) -> dict[str, Any]:
     """Run the stage ``cfg.stage.name``: save the resolved config, run, save ``result.json``."""
     if cfg.sim.threads:

@@ -537,6 +537,24 @@ class DataStageConfig(StageConfig):
 
 
 @dataclass
+class EvaluateStageConfig(StageConfig):
+    """``stage=evaluate``: deterministic rollouts of each method, scored and tabulated like the paper's Table 1."""
+
+    name: str = "evaluate"
+    methods: list[str] = field(default_factory=lambda: ["retarget_only"])  # built-in methods (eval/evaluate.py)
+    # trained residual checkpoints: a list of .pt files / run dirs / sweep dirs / globs (row names from each
+    # checkpoint's meta), or {row name: [paths]}
+    checkpoints: Any = field(default_factory=list)
+    sequences: list[str] = field(default_factory=list)  # names in ``data`` for the built-in methods; empty = all
+    hand_only: bool = False  # with no names given, also evaluate the sequences without objects
+    noise_sigma: float = 0.0  # m: Gaussian noise on the reference hand keypoints (robustness study)
+    noise_seed: int = 0
+    score_clean: bool = True  # with noise, measure the errors against the clean reference
+    max_frames: int | None = None  # at most this many frames per rollout
+    env: EnvConfig = field(default_factory=lambda: EnvConfig(task="residual", training=False))
+
+
+@dataclass
 class AppConfig:
     """The top-level config (``conf/config.yaml``)."""
 
@@ -572,6 +590,7 @@ def register_configs() -> None:
     cs.store(group="stage", name="data_schema", node=DataStageConfig)
     cs.store(group="stage", name="imitator_schema", node=ImitatorStageConfig)
     cs.store(group="stage", name="residual_schema", node=ResidualStageConfig)
+    cs.store(group="stage", name="evaluate_schema", node=EvaluateStageConfig)
     cs.store(group="algo", name="algo_schema", node=AlgoConfig)
     cs.store(group="collector", name="collector_schema", node=CollectorConfig)
     cs.store(group="logger", name="logger_schema", node=LoggerConfig)
