@@ -471,6 +471,7 @@ class TrainStageConfig(StageConfig):
     checkpoint_dir: str = "checkpoints"  # relative to the run directory, or absolute
     env: EnvConfig = field(default_factory=EnvConfig)
     eval_episodes: int = 4
+    eval_initial: bool = True  # also evaluate the initial policy (result.json: eval_initial)
 
 
 @dataclass

@@ -285,7 +285,10 @@ def train(
         ppo.state.__dict__.update(ck["ppo_state"])
         env.curriculum.frames = ck.get("curriculum_frames", 0)
         log.info("resumed from %s (iteration %d, %d frames)", latest, ppo.state.iteration, ppo.state.frames)
+    initial_eval = None
     if ppo.state.frames == 0:
+        if eval_env_factory is not None and stage_cfg.get("eval_initial", True):
+            initial_eval = evaluate(eval_env_factory, policy.actor, stage_cfg.eval_episodes)
         ppo.warm_up_normalizer(env, algo_cfg.horizon)
         env.curriculum.frames = 0
     frames_per_batch = env.cfg.num_envs * algo_cfg.horizon
@@ -325,8 +328,10 @@ def train(
     stopped_early = False
     last = {}
     start = time.perf_counter()
+    total_inference = 0.0
     for batch in collector:
         timer_inf = timer.pop("inference", 0.0)
+        total_inference += timer_inf
         t_phase.lap("collect")
         ppo.prepare(batch)
         stats = ppo.update(batch)
@@ -360,8 +365,10 @@ def train(
             writer.add_scalar("curriculum/friction_scale", c.friction_scale, ppo.state.frames)
             elapsed = time.perf_counter() - start
             writer.add_scalar("perf/frames_per_s", ppo.state.frames / max(elapsed, 1e-9), ppo.state.frames)
-            writer.add_scalar("perf/share_simulation", (sim_time - timer_inf) / max(elapsed, 1e-9), ppo.state.frames)
-            writer.add_scalar("perf/share_inference", timer_inf / max(elapsed, 1e-9), ppo.state.frames)
+            writer.add_scalar(
+                "perf/share_simulation", (sim_time - total_inference) / max(elapsed, 1e-9), ppo.state.frames
+            )
+            writer.add_scalar("perf/share_inference", total_inference / max(elapsed, 1e-9), ppo.state.frames)
             writer.add_scalar(
                 "perf/share_update", t_phase.totals.get("update", 0.0) / max(elapsed, 1e-9), ppo.state.frames
             )
@@ -391,7 +398,15 @@ def train(
         "stopped_early": stopped_early,
         "last": last,
         "diverged_envs": env.diverged_total,
+        # wall time (s) of this run by phase: physics and env code, policy inference while collecting, PPO updates
+        "time_s": {
+            "simulation": round(t_phase.totals.get("collect", 0.0) - total_inference, 2),
+            "inference": round(total_inference, 2),
+            "update": round(t_phase.totals.get("update", 0.0), 2),
+        },
     }
+    if initial_eval is not None:
+        result["eval_initial"] = initial_eval
     if eval_env_factory is not None:
         result["eval"] = evaluate(eval_env_factory, policy.actor, stage_cfg.eval_episodes)
         for k, v in result["eval"].items():

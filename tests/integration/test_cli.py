@@ -18,7 +18,7 @@ SHADOW_JOINTS = (
 )
 
 
-def run_app(args, cwd, check=True):
+def run_app(args, cwd, check=True, timeout=300):
     env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl"), "HYDRA_FULL_ERROR": "0"}
     proc = subprocess.run(
         [sys.executable, "-m", "maniptrans", *args],
@@ -26,7 +26,7 @@ def run_app(args, cwd, check=True):
         env=env,
         capture_output=True,
         text=True,
-        timeout=300,
+        timeout=timeout,
     )
     if check and proc.returncode != 0:
         raise AssertionError(f"exit {proc.returncode}\nstdout:\n{proc.stdout}\nstderr:\n{proc.stderr}")
