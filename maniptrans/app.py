@@ -248,6 +248,14 @@ def evaluate_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     return run_evaluation(cfg, run_dir, load_embodiment_from_cfg(cfg))
 
 
+@register_stage("export")
+def export_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
+    """Roll out a policy (a built-in method or a residual checkpoint) and write a DexManipNet dataset."""
+    from maniptrans.export.stage import run_export
+
+    return run_export(cfg, run_dir, load_embodiment_from_cfg(cfg))
+
+
 def run(cfg: DictConfig) -> dict[str, Any]:
     """Run the stage ``cfg.stage.name``: save the resolved config, run, save ``result.json``."""
     if cfg.sim.threads:

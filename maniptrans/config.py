@@ -556,6 +556,24 @@ class EvaluateStageConfig(StageConfig):
 
 
 @dataclass
+class ExportStageConfig(StageConfig):
+    """``stage=export``: roll out a policy on sequences and write a DexManipNet dataset (``maniptrans.export``)."""
+
+    name: str = "export"
+    method: str = "retarget_only"  # a built-in method (eval/evaluate.py BASELINES); ignored with ``checkpoint``
+    # a trained residual checkpoint: a .pt file, a run dir (its result.json names the checkpoint), a sweep dir or a
+    # glob; each is rolled out on the sequence it was trained on, with the settings it was trained with
+    checkpoint: str | None = None
+    sequences: list[str] = field(default_factory=list)  # names in ``data`` for ``method``; empty = all with objects
+    hand_only: bool = False  # with no names given, also export the sequences without objects
+    max_frames: int | None = None  # at most this many frames per rollout
+    filter_alpha: float | None = 0.4  # first-order low-pass filter of the published arrays; null = off
+    output_dir: str = "dexmanipnet"  # relative to the run directory, or absolute (rerun into it to resume)
+    overwrite: bool = False  # rewrite sequences the output's manifest lists as complete
+    env: EnvConfig = field(default_factory=lambda: EnvConfig(task="residual", training=False))
+
+
+@dataclass
 class AppConfig:
     """The top-level config (``conf/config.yaml``)."""
 
@@ -591,6 +609,7 @@ def register_configs() -> None:
     cs.store(group="stage", name="data_schema", node=DataStageConfig)
     cs.store(group="stage", name="imitator_schema", node=ImitatorStageConfig)
     cs.store(group="stage", name="residual_schema", node=ResidualStageConfig)
+    cs.store(group="stage", name="export_schema", node=ExportStageConfig)
     cs.store(group="stage", name="evaluate_schema", node=EvaluateStageConfig)
     cs.store(group="algo", name="algo_schema", node=AlgoConfig)
     cs.store(group="collector", name="collector_schema", node=CollectorConfig)
