@@ -472,6 +472,8 @@ class TrainStageConfig(StageConfig):
     env: EnvConfig = field(default_factory=EnvConfig)
     eval_episodes: int = 4
     eval_initial: bool = True  # also evaluate the initial policy (result.json: eval_initial)
+    eval_every: int | None = None  # iterations between deterministic evaluations (None: only initial and final)
+    stop_on_success: bool = False  # end training at the first periodic evaluation where every rollout succeeds
 
 
 @dataclass

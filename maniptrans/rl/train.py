@@ -259,7 +259,10 @@ def train(
         run_dir: where TensorBoard logs and checkpoints go.
         meta: stored in checkpoints (embodiment, side, task, ...).
         resolved_cfg: the run's resolved config, stored in checkpoints.
-        eval_env_factory: ``callable() -> env`` for the final deterministic evaluation (None skips it).
+        eval_env_factory: ``callable() -> env`` for the deterministic evaluations (None skips them): of the initial
+            policy (``stage_cfg.eval_initial``), every ``stage_cfg.eval_every`` iterations (TensorBoard ``eval/*``;
+            the first where every rollout succeeds is ``result["first_success"]``, and ``stage_cfg.stop_on_success``
+            ends training there) and of the final policy.
     """
     ckpt_dir = Path(stage_cfg.checkpoint_dir)
     ckpt_dir = ckpt_dir if ckpt_dir.is_absolute() else run_dir / ckpt_dir
@@ -285,6 +288,11 @@ def train(
         ppo.state.__dict__.update(ck["ppo_state"])
         env.curriculum.frames = ck.get("curriculum_frames", 0)
         log.info("resumed from %s (iteration %d, %d frames)", latest, ppo.state.iteration, ppo.state.frames)
+    if eval_env_factory is not None:  # one evaluation env, reused (building one costs more than its rollout)
+        eval_env = eval_env_factory()
+        eval_env_factory = lambda: eval_env  # noqa: E731
+    eval_every = stage_cfg.get("eval_every")
+    first_success = None
     initial_eval = None
     if ppo.state.frames == 0:
         if eval_env_factory is not None and stage_cfg.get("eval_initial", True):
@@ -380,6 +388,21 @@ def train(
             ft=f"{last['E_ft_cm']:.2f}cm",
             fps=f"{ppo.state.frames / max(time.perf_counter() - start, 1e-9):.0f}",
         )
+        if eval_every and eval_env_factory is not None and it % eval_every == 0:
+            ev = evaluate(eval_env_factory, policy.actor, stage_cfg.eval_episodes)
+            for k, v in ev.items():
+                writer.add_scalar(f"eval/{k}", v, ppo.state.frames)
+            if first_success is None and ev["success_rate"] >= 1.0:
+                first_success = {
+                    "iteration": it,
+                    "frames": ppo.state.frames,
+                    "wall_s": round(time.perf_counter() - start, 1),
+                    "eval": ev,
+                }
+                log.info("every evaluation rollout succeeds after %d frames", ppo.state.frames)
+                if stage_cfg.get("stop_on_success"):
+                    stopped_early = True
+                    break
         if it % stage_cfg.checkpoint_every == 0:
             save_checkpoint(ckpt_dir / f"ckpt_{it:06d}.pt", payload())
         if ppo.should_stop(mean_reward):
@@ -407,6 +430,8 @@ def train(
     }
     if initial_eval is not None:
         result["eval_initial"] = initial_eval
+    if eval_every:
+        result["first_success"] = first_success  # the first periodic evaluation where every rollout succeeded
     if eval_env_factory is not None:
         result["eval"] = evaluate(eval_env_factory, policy.actor, stage_cfg.eval_episodes)
         for k, v in result["eval"].items():
