@@ -75,6 +75,7 @@ class TrackingEnv(EnvBase):
         super().__init__(device="cpu", batch_size=torch.Size([cfg.num_envs]))
         self.embodiment, self.sides = embodiment, sides
         hands = {s: embodiment.hand(s) for s in sides}
+        self.sequences = list(sequences)
         self.bank = ReferenceBank(sequences, sides, hands, inits)
         self.retargeted = inits is not None
         # the scene: objects from the first sequence (all sequences share them)
