@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import logging
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -165,22 +166,57 @@ def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
 
 @register_stage("transfer")
 def transfer_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
-    """The main job: the residual stage on a bundled sample with the bundled imitators, then its evaluation."""
-    result = residual_stage(cfg, run_dir)
-    ev = result["eval"]
-    print("\ntransfer result (deterministic rollout of the final policy):")
-    print(
-        f"  E_r {ev.get('E_r_deg', float('nan')):.2f} deg   E_t {ev.get('E_t_cm', float('nan')):.2f} cm   "
-        f"E_j {ev['E_j_cm']:.2f} cm   E_ft {ev['E_ft_cm']:.2f} cm   success {ev['success_rate']:.0%}   "
-        f"frames survived {ev['frames_survived']:.0f}"
+    """The main job: the residual stage on a bundled sample with the bundled imitators, then deterministic
+    rollouts of the trained policy and of Retarget-Only, scored (Table 1), exported (DexManipNet), rendered (MP4)
+    and plotted (tracking errors, training curves), as ``stage.outputs`` asks."""
+    from maniptrans.eval.baselines import RetargetOnlyPolicy
+    from maniptrans.export.report import write_report
+
+    trained = _train_residual(cfg, run_dir)
+    result, seq = trained.result, trained.seq
+    methods = {trained.meta["method"]: (trained.eval_env, trained.actor)}
+    if cfg.stage.base != "retarget":  # Retarget-Only on the same sequence, for comparison
+        retarget_env = trained.eval_env_with(task="residual")
+        methods["retarget_only"] = (lambda: retarget_env, RetargetOnlyPolicy(retarget_env))
+    report = write_report(
+        methods,
+        seq,
+        trained.embodiment,
+        run_dir,
+        outputs=list(cfg.stage.outputs),
+        objects_cfg=cfg.objects,
+        sim_cfg=cfg.sim,
     )
-    print(f"  outputs: {run_dir} (checkpoints/, tensorboard/, result.json, resolved_config.yaml)")
+    result["report"] = report
+    print(f"\ntransfer of '{seq.name}' to {trained.embodiment.name} (deterministic rollouts):")
+    print(report["table_markdown"])
+    print(f"outputs in {run_dir}:")
+    for name, path in report["files"].items():
+        print(f"  {name:<16}{path}")
     return result
 
 
-@register_stage("residual")
-def residual_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
-    """Train a residual policy (stage 2) on one sequence of ``cfg.data`` on top of frozen imitators."""
+@dataclass
+class TrainedResidual:
+    """What the residual stage trained, for the stages that go on from it."""
+
+    result: dict[str, Any]
+    actor: Any
+    embodiment: Any
+    seq: Any
+    meta: dict[str, Any]
+    make_env: Callable[..., Any]
+
+    def eval_env(self):
+        """A fresh one-env evaluation env of the trained task."""
+        return self.make_env()
+
+    def eval_env_with(self, **changes):
+        """A fresh one-env evaluation env with env settings changed (e.g. ``task``)."""
+        return self.make_env(**changes)
+
+
+def _train_residual(cfg: DictConfig, run_dir: Path) -> TrainedResidual:
     from maniptrans.data.loaders import load_data
     from maniptrans.envs.tracking import TrackingEnv
     from maniptrans.rl.train import RESIDUAL_BASES, build_residual_policy, train
@@ -206,9 +242,9 @@ def residual_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
         paths = {}
     policy = build_residual_policy(env, cfg.algo.network, paths, base=base)
     algo = OmegaConf.merge(cfg.algo, {"warmup_epochs": max(cfg.algo.warmup_epochs, cfg.stage.warmup_epochs)})
-    eval_cfg = OmegaConf.merge(env_cfg, {"training": False, "num_envs": 1})
 
-    def eval_env():
+    def make_env(**changes):
+        eval_cfg = OmegaConf.merge(env_cfg, {"training": False, "num_envs": 1, **changes})
         return TrackingEnv(emb, [seq], eval_cfg, cfg.sim, seq.sides, inits, cfg.objects)
 
     meta = {
@@ -231,13 +267,20 @@ def residual_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
         run_dir,
         meta,
         OmegaConf.to_container(cfg, resolve=True),
-        eval_env,
+        make_env,
     )
     print(
         f"residual ({emb.name}, {seq.name}): {result['frames']} frames in {result['wall_s']} s, "
         f"eval success {result['eval']['success_rate']:.2f}; checkpoint {result['checkpoint']}"
     )
-    return result
+    return TrainedResidual(result, policy.actor, emb, seq, meta, make_env)
+
+
+@register_stage("residual")
+def residual_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
+    """Train a residual policy (stage 2) on one sequence of ``cfg.data`` on top of frozen imitators (or, with
+    ``stage.base``, on the retargeted action or on nothing: the Retarget+Residual and RL-Only baselines)."""
+    return _train_residual(cfg, run_dir).result
 
 
 @register_stage("evaluate")

@@ -495,6 +495,8 @@ class ResidualStageConfig(TrainStageConfig):
     # what the residual corrects: imitator (ManipTrans), retarget (the Retarget+Residual baseline: the retargeted
     # action, observed through env task residual_retarget) or none (the RL-Only baseline: no imitator)
     base: str = "imitator"
+    # stage=transfer: what to write after training (maniptrans.export.report): table, export, video, plots
+    outputs: list[str] = field(default_factory=list)
 
 
 # --------------------------------------------------------------------------------------------- stages

@@ -1,5 +1,7 @@
 # The main job: transfer a sequence (default: the bundled 60-frame grasp-and-lift) to the hand with a residual
-# policy on the bundled pretrained imitators, then evaluate it (E_r, E_t, E_j, E_ft, success).
+# policy on the bundled pretrained imitators, then roll out the trained policy and Retarget-Only deterministically,
+# score them (table.md/csv), export the rollout (dexmanipnet/), render it (rollout.mp4) and plot
+# (tracking_errors.png, training_curves.png). About ten minutes on 2 CPU cores.
 defaults:
   - residual_schema
   - _self_
@@ -10,6 +12,8 @@ imitator_ckpt:
   right: ${maniptrans_root:}/embodiments/${embodiment.name}/imitator_right.pt
   left: ${maniptrans_root:}/embodiments/${embodiment.name}/imitator_left.pt
 total_frames: 400000
+eval_every: 5  # deterministic evaluation rollout every 5 iterations (TensorBoard eval/*, first success in result)
+outputs: [table, export, video, plots]
 env:
   task: residual
   num_envs: 128

@@ -1,0 +1,89 @@
+"""What the main job leaves behind: deterministic rollouts of each method scored as a Table-1 table, the trained
+method's rollouts exported as a DexManipNet dataset, a video and plots."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+from maniptrans.data.schema import Sequence as MotionSequence
+from maniptrans.eval.evaluate import evaluate_policy
+from maniptrans.eval.metrics import score
+from maniptrans.eval.table import format_markdown, to_csv, write_text_atomic
+from maniptrans.export.dexmanipnet import write_rollouts
+from maniptrans.export.render import RenderingUnavailable
+
+log = logging.getLogger(__name__)
+OUTPUTS = ("table", "export", "video", "plots")
+
+
+def write_report(
+    methods: dict[str, tuple[Callable[[], Any], Any]],
+    seq: MotionSequence,
+    embodiment,
+    run_dir: Path,
+    outputs: Sequence[str] = OUTPUTS,
+    objects_cfg=None,
+    sim_cfg=None,
+    filter_alpha: float | None = 0.4,
+) -> dict[str, Any]:
+    """Roll out every method on ``seq``, score them, and write the chosen outputs into ``run_dir``.
+
+    Args:
+        methods: ``{row name: (env factory, policy)}``; the first is the method whose rollouts are exported and
+            rendered, the others are compared with it in the table and the error plot.
+        seq: the sequence (names the records' objects and the dataset entry).
+        embodiment: the hand.
+        run_dir: output folder.
+        outputs: any of ``table`` (``table.md``, ``table.csv``), ``export`` (``dexmanipnet/``, the low-pass filtered
+            DexManipNet dataset of the first method's rollouts), ``video`` (``rollout.mp4``), ``plots``
+            (``tracking_errors.png``, and ``training_curves.png`` when ``run_dir/tensorboard`` exists).
+        objects_cfg: object asset settings (for rendering the same convex parts).
+        sim_cfg: physics settings of the scene (for rendering).
+        filter_alpha: the export's low-pass filter (REFERENCE.md section 10); None exports the raw rollouts.
+
+    Returns:
+        ``{"rows": [...], "table_markdown": str, "files": {name: path}}``.
+    """
+    unknown = sorted(set(outputs) - set(OUTPUTS))
+    if unknown:
+        raise ValueError(f"stage.outputs: unknown {unknown}; expected any of {list(OUTPUTS)}")
+    rows, rollouts = [], {}
+    for name, (make_env, policy) in methods.items():
+        method_rows, method_rollouts = evaluate_policy(make_env, policy, name, sequences=[seq])
+        rows += method_rows
+        rollouts[name] = method_rollouts
+    markdown = format_markdown(rows)
+    files: dict[str, str] = {}
+    main = next(iter(rollouts))
+    if "table" in outputs:
+        files["table"] = str(write_text_atomic(run_dir / "table.md", markdown + "\n"))
+        files["table_csv"] = str(write_text_atomic(run_dir / "table.csv", to_csv(rows)))
+    if "export" in outputs:
+        flags = [score(r).success for r in rollouts[main]]
+        path = write_rollouts(run_dir / "dexmanipnet", seq.name, rollouts[main], flags, filter_alpha=filter_alpha)
+        files["dataset"] = str(path)
+    if "video" in outputs:
+        from maniptrans.export.video import render_rollout
+
+        try:
+            files["video"] = str(
+                render_rollout(
+                    rollouts[main][0], embodiment, run_dir / "rollout.mp4", sim=sim_cfg, objects_cfg=objects_cfg
+                )
+            )
+        except RenderingUnavailable as e:
+            log.warning("video skipped: %s", e)
+    if "plots" in outputs:
+        from maniptrans.export.plots import plot_tracking_errors, plot_training_curves
+
+        every = [r for name in rollouts for r in rollouts[name]]
+        labels = [name for name in rollouts for _ in rollouts[name]]
+        files["tracking_errors"] = str(plot_tracking_errors(every, run_dir / "tracking_errors.png", labels=labels))
+        if list((run_dir / "tensorboard").glob("events.*")):
+            files["training_curves"] = str(
+                plot_training_curves(run_dir / "tensorboard", run_dir / "training_curves.png")
+            )
+    return {"rows": rows, "table_markdown": markdown, "files": files}
