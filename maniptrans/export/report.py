@@ -10,7 +10,7 @@ from typing import Any
 
 from maniptrans.data.schema import Sequence as MotionSequence
 from maniptrans.eval.evaluate import evaluate_policy
-from maniptrans.eval.metrics import score
+from maniptrans.eval.metrics import score, summarize
 from maniptrans.eval.table import format_markdown, to_csv, write_text_atomic
 from maniptrans.export.dexmanipnet import write_rollouts
 from maniptrans.export.render import RenderingUnavailable
@@ -45,22 +45,31 @@ def write_report(
         filter_alpha: the export's low-pass filter (REFERENCE.md section 10); None exports the raw rollouts.
 
     Returns:
-        ``{"rows": [...], "table_markdown": str, "files": {name: path}}``.
+        ``{"rows": [...], "rows_all_rollouts": [...], "table_markdown": str, "files": {name: path}}``.
     """
     unknown = sorted(set(outputs) - set(OUTPUTS))
     if unknown:
         raise ValueError(f"stage.outputs: unknown {unknown}; expected any of {list(OUTPUTS)}")
-    rows, rollouts = [], {}
+    rows, rows_all, rollouts = [], [], {}
     for name, (make_env, policy) in methods.items():
         method_rows, method_rollouts = evaluate_policy(make_env, policy, name, sequences=[seq])
         rows += method_rows
+        rows_all.append(summarize([score(r) for r in method_rollouts], name, successful_only=False))
         rollouts[name] = method_rollouts
-    markdown = format_markdown(rows)
+    markdown = (
+        "Errors over successful rollouts (the paper's convention):\n\n"
+        + format_markdown(rows)
+        + "\n\nErrors over all rollouts (frames until termination):\n\n"
+        + format_markdown(rows_all)
+    )
     files: dict[str, str] = {}
     main = next(iter(rollouts))
     if "table" in outputs:
         files["table"] = str(write_text_atomic(run_dir / "table.md", markdown + "\n"))
-        files["table_csv"] = str(write_text_atomic(run_dir / "table.csv", to_csv(rows)))
+        all_rows = [{**r, "rollouts_scored": "successful"} for r in rows] + [
+            {**r, "rollouts_scored": "all"} for r in rows_all
+        ]
+        files["table_csv"] = str(write_text_atomic(run_dir / "table.csv", to_csv(all_rows)))
     if "export" in outputs:
         flags = [score(r).success for r in rollouts[main]]
         path = write_rollouts(run_dir / "dexmanipnet", seq.name, rollouts[main], flags, filter_alpha=filter_alpha)
@@ -86,4 +95,4 @@ def write_report(
             files["training_curves"] = str(
                 plot_training_curves(run_dir / "tensorboard", run_dir / "training_curves.png")
             )
-    return {"rows": rows, "table_markdown": markdown, "files": files}
+    return {"rows": rows, "rows_all_rollouts": rows_all, "table_markdown": markdown, "files": files}
