@@ -77,11 +77,11 @@ class CPUBackend(SimBackend):
         self.batch.forward(stage=mujoco.mjtStage.mjSTAGE_VEL)
 
     def set_gravity(self, gravity: torch.Tensor) -> None:
-        """See :meth:`SimBackend.set_gravity`."""
+        """See :meth:`SimBackend.set_gravity`: written into the per-simulation option, acting from the next step
+        (gravity enters no derived model constant, so no ``set_const``: it cost as much as a physics step)."""
         if self._gravity is None:
             self._gravity = self.batch.expand("opt.gravity")
         self._gravity[:] = gravity.cpu().numpy()
-        self.batch.set_const()
 
     def set_geom_friction(self, geom_ids: torch.Tensor, friction: torch.Tensor) -> None:
         """See :meth:`SimBackend.set_geom_friction`."""

@@ -1,0 +1,31 @@
+"""CPUBackend (mujoco.batch) per-simulation model fields."""
+
+import torch
+
+from maniptrans.data.objects import RigidObject, make_mesh
+from maniptrans.embodiments import load_embodiment
+from maniptrans.sim.cpu import CPUBackend
+from maniptrans.sim.scene import build_scene
+
+
+def test_per_simulation_gravity_acts_from_the_next_step():
+    """Each simulation falls with its own gravity (no model-constant recomputation needed), and the
+    gravity-compensated hand stays put under every one of them."""
+    box = RigidObject.from_mesh("box", make_mesh("box", [0.05, 0.05, 0.05]))
+    scene = build_scene(load_embodiment("mano"), ("right",), [box])
+    m, ob, hand = scene.model, scene.objects["box"], scene.hands["right"]
+    n = 3
+    b = CPUBackend(m, n, nthread=1)
+    qpos = torch.as_tensor(m.qpos0).repeat(n, 1)
+    qpos[:, ob.qpos.start : ob.qpos.start + 3] = torch.tensor([0.4, 0.4, 0.6], dtype=torch.float64)  # in the air
+    b.reset(torch.arange(n), qpos, torch.zeros(n, m.nv, dtype=torch.float64))
+    gravity = torch.tensor([[0.0, 0.0, -9.81], [0.0, 0.0, -3.0], [2.0, -1.0, -5.0]], dtype=torch.float64)
+    b.set_gravity(gravity)
+    root0 = b.qpos[:, hand.qpos_root.start : hand.qpos_root.start + 3].clone()
+    steps = 12
+    for _ in range(steps):
+        assert not b.step().any()
+    accel = b.qvel[:, ob.dof.start : ob.dof.start + 3] / (steps * m.opt.timestep)
+    assert torch.allclose(accel, gravity, rtol=1e-3, atol=1e-3), accel
+    root = b.qpos[:, hand.qpos_root.start : hand.qpos_root.start + 3]
+    assert (root - root0).abs().max() < 1e-3
