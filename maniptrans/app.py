@@ -299,6 +299,15 @@ def export_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     return run_export(cfg, run_dir, load_embodiment_from_cfg(cfg))
 
 
+@register_stage("render")
+def render_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
+    """A rollout of a built-in method to ``rollout.mp4`` and ``tracking_errors.png``; ``stage.run_dir``'s
+    TensorBoard curves to ``training_curves.png``."""
+    from maniptrans.export.render_stage import run_render
+
+    return run_render(cfg, run_dir, load_embodiment_from_cfg(cfg))
+
+
 def run(cfg: DictConfig) -> dict[str, Any]:
     """Run the stage ``cfg.stage.name``: save the resolved config, run, save ``result.json``."""
     if cfg.sim.threads:

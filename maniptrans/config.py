@@ -578,6 +578,34 @@ class ExportStageConfig(StageConfig):
 
 
 @dataclass
+class RenderStageConfig(StageConfig):
+    """``stage=render``: a rollout of a built-in method on one sequence of ``data`` to an MP4 and a tracking-error
+    plot (``maniptrans.export.video``, ``maniptrans.export.plots``); with ``run_dir``, that training run's
+    TensorBoard curves to a PNG."""
+
+    name: str = "render"
+    rollout: bool = True  # False: only the training curves of ``run_dir``
+    method: str = "retarget_only"  # a built-in method (eval/evaluate.py BASELINES)
+    sequence: str | None = None  # name in ``data``; default: the first with objects, else the first
+    max_frames: int | None = None  # at most this many frames
+    # terminations held off (check_after large) so the video shows the whole clip; null: end at the first one
+    env: EnvConfig = field(default_factory=lambda: EnvConfig(num_envs=1, training=False, check_after=1_000_000))
+    width: int = 640  # pixels (even)
+    height: int = 480
+    fps: float | None = None  # playback rate; default the control rate (real time)
+    camera: str = "auto"  # auto (frames everything) | a scene camera (overview) | a camera id
+    keypoints: str = "beside"  # reference human keypoints: beside | over | none
+    keypoint_offset: float = 0.15  # m, sideways in the image, for ``beside``
+    ghost: bool = True  # translucent object at its reference pose
+    overlay: bool = True  # text: sequence, method, frame, errors so far
+    video: str = "rollout.mp4"  # output names, in the run directory
+    errors_plot: str = "tracking_errors.png"
+    run_dir: str | None = None  # a training run directory (its tensorboard/) to plot
+    tags: list[str] | None = None  # TensorBoard tags or patterns (train/*); default all
+    curves_plot: str = "training_curves.png"
+
+
+@dataclass
 class AppConfig:
     """The top-level config (``conf/config.yaml``)."""
 
@@ -613,6 +641,7 @@ def register_configs() -> None:
     cs.store(group="stage", name="data_schema", node=DataStageConfig)
     cs.store(group="stage", name="imitator_schema", node=ImitatorStageConfig)
     cs.store(group="stage", name="residual_schema", node=ResidualStageConfig)
+    cs.store(group="stage", name="render_schema", node=RenderStageConfig)
     cs.store(group="stage", name="export_schema", node=ExportStageConfig)
     cs.store(group="stage", name="evaluate_schema", node=EvaluateStageConfig)
     cs.store(group="algo", name="algo_schema", node=AlgoConfig)

@@ -7,6 +7,7 @@ Matplotlib with the Agg backend (no display). Figures have a fixed pixel size (`
 from __future__ import annotations
 
 import fnmatch
+import logging
 import math
 import os
 from collections.abc import Sequence
@@ -80,7 +81,13 @@ def read_scalars(tensorboard_dir: str | Path) -> dict[str, tuple[np.ndarray, np.
     if not any(d.glob("events.out.tfevents.*")):
         raise FileNotFoundError(f"{tensorboard_dir}: no TensorBoard event files (events.out.tfevents.*)")
     acc = EventAccumulator(str(d), size_guidance={SCALARS: 0})  # 0: keep every point
-    acc.Reload()
+    tb_log = logging.getLogger("tensorboard")
+    level = tb_log.level
+    tb_log.setLevel(max(level, logging.WARNING))  # it logs each file it reads at INFO
+    try:
+        acc.Reload()
+    finally:
+        tb_log.setLevel(level)
     out = {}
     for tag in acc.Tags()[SCALARS]:
         events = acc.Scalars(tag)

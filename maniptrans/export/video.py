@@ -351,11 +351,13 @@ def render_frames(
     errors = frame_errors(rollout) if overlay else {}
     so_far = {k: running_mean(v) for k, v in errors.items()}
     T = rollout.num_frames if max_frames is None else min(rollout.num_frames, max_frames)
+    option = mujoco.MjvOption()
+    option.sitegroup[:] = 0  # no sites (the wrist and world reference sites are not part of the picture)
     renderer = make_renderer(rm.model, width, height)
     try:
         for i in range(T):
             set_frame(rm, rollout, i)
-            renderer.update_scene(rm.data, camera=cam)
+            renderer.update_scene(rm.data, camera=cam, scene_option=option)
             if keypoints != "none":
                 for side, h in rollout.hands.items():
                     add_skeleton(renderer.scene, h.human_keypoints[i] + offsets[side])
