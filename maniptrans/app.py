@@ -310,9 +310,10 @@ def render_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
 
 def run(cfg: DictConfig) -> dict[str, Any]:
     """Run the stage ``cfg.stage.name``: save the resolved config, run, save ``result.json``."""
-    if cfg.sim.threads:
-        import torch
+    import torch
 
+    torch.manual_seed(cfg.seed)  # network initialisation and action sampling; envs seed from stage.env.seed
+    if cfg.sim.threads:
         torch.set_num_threads(cfg.sim.threads)
     from hydra.core.hydra_config import HydraConfig
 
