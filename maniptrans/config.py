@@ -472,6 +472,7 @@ class TrainStageConfig(StageConfig):
     env: EnvConfig = field(default_factory=EnvConfig)
     eval_episodes: int = 4
     eval_initial: bool = True  # also evaluate the initial policy (result.json: eval_initial)
+    early_stop: bool = True  # stop when the reward flattens (algo.early_stop_slope); the imitator stage: off
     eval_every: int | None = None  # iterations between deterministic evaluations (None: only initial and final)
     stop_on_success: bool = False  # end training at the first periodic evaluation where every rollout succeeds
 

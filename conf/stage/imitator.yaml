@@ -6,3 +6,5 @@ defaults:
 env:
   task: imitator
   num_envs: 256
+# the per-frame reward flattens while episodes grow longer (harder frames): train for the whole frame budget
+early_stop: false

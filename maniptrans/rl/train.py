@@ -405,7 +405,7 @@ def train(
                     break
         if it % stage_cfg.checkpoint_every == 0:
             save_checkpoint(ckpt_dir / f"ckpt_{it:06d}.pt", payload())
-        if ppo.should_stop(mean_reward):
+        if ppo.should_stop(mean_reward) and stage_cfg.get("early_stop", True):
             stopped_early = True
             break
     bar.close()
