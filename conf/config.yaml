@@ -3,7 +3,7 @@
 defaults:
   - maniptrans_schema
   - embodiment: inspire
-  - stage: view
+  - stage: transfer
   - sim: cpu
   - data: npz
   - algo: ppo_cpu
@@ -28,4 +28,5 @@ hydra:
       Usage: python -m maniptrans [group=option ...] [key=value ...]   (-m for a sweep, --cfg job to print)
       Options named *_schema are the typed schemas the YAMLs build on, not choices.
     footer: |-
-      Stages: stage=info prints a hand, stage=view renders the scene. Docs: README.md.
+      With no overrides it runs the main job (stage=transfer): the bundled grasp-and-lift sample onto the Inspire
+      hand. Other stages: info, view, data, imitator, residual, evaluate, export, render. Docs: README.md.
