@@ -1,0 +1,37 @@
+"""The main job (``python -m maniptrans`` with no stage override) end to end, with a tiny frame budget."""
+
+import json
+from pathlib import Path
+
+import h5py
+
+from tests.integration.test_cli import run_app
+
+
+def test_main_job_transfers_the_bundled_sample_and_writes_every_output(tmp_path):
+    run_dir = tmp_path / "transfer"
+    proc = run_app(
+        [
+            "stage.total_frames=2048",
+            "stage.env.num_envs=16",
+            "stage.eval_every=1",
+            "logger.progress=false",
+            f"hydra.run.dir={run_dir}",
+        ],
+        cwd=tmp_path,
+        timeout=600,
+    )
+    assert "transfer of 'grasp_lift_box' to inspire" in proc.stdout
+    assert "| maniptrans |" in proc.stdout and "| retarget_only |" in proc.stdout
+    result = json.loads((run_dir / "result.json").read_text())
+    assert result["frames"] >= 2048 and "first_success" in result
+    files = result["report"]["files"]
+    for name in ("table", "table_csv", "dataset", "tracking_errors", "training_curves"):
+        assert Path(files[name]).is_relative_to(run_dir) and Path(files[name]).exists(), name
+    table = (run_dir / "table.md").read_text()
+    assert "E_ft (cm)" in table and "retarget_only" in table
+    with h5py.File(run_dir / "dexmanipnet" / "sequences" / "grasp_lift_box_rh" / "rollouts.hdf5") as f:
+        groups = [g for g in ("successful", "failed") if len(f["rollouts"][g])]
+        assert groups, "the exported dataset holds no rollout"
+    if "video" in files:  # skipped (with a warning) where no GL works
+        assert (run_dir / "rollout.mp4").stat().st_size > 1000
