@@ -241,7 +241,8 @@ def _auto_camera(rollout: Rollout, offsets: dict[str, np.ndarray], azimuth: floa
     cam = mujoco.MjvCamera()
     cam.type = mujoco.mjtCamera.mjCAMERA_FREE
     cam.lookat[:] = (lo + hi) / 2
-    cam.distance = max(0.3, 1.05 * float(np.linalg.norm(hi - lo)) + 0.05)
+    # the points are hand roots and keypoints: leave room for the hands' bodies around the roots (~0.2 m)
+    cam.distance = max(0.3, 1.1 * float(np.linalg.norm(hi - lo)) + 0.3)
     cam.azimuth, cam.elevation = azimuth, elevation
     return cam
 
