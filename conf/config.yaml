@@ -29,4 +29,5 @@ hydra:
       Options named *_schema are the typed schemas the YAMLs build on, not choices.
     footer: |-
       With no overrides it runs the main job (stage=transfer): the bundled grasp-and-lift sample onto the Inspire
-      hand. Other stages: info, view, data, imitator, residual, evaluate, export, render. Docs: README.md.
+      hand. Other stages: stage=info prints a hand, stage=view renders the scene; data, imitator, residual,
+      evaluate, export, render. Docs: README.md.
