@@ -35,3 +35,31 @@ def test_main_job_transfers_the_bundled_sample_and_writes_every_output(tmp_path)
         assert groups, "the exported dataset holds no rollout"
     if "video" in files:  # skipped (with a warning) where no GL works
         assert (run_dir / "rollout.mp4").stat().st_size > 1000
+
+
+def test_residual_sweep_over_the_learning_rate_on_shadow(tmp_path):
+    """``-m`` over ``algo.lr`` runs one residual job per value on the Shadow hand (its bundled imitator)."""
+    sweep = tmp_path / "sweep"
+    imitator = Path(__file__).resolve().parents[2] / "embodiments" / "shadow" / "imitator_right.pt"
+    run_app(
+        [
+            "-m",
+            "embodiment=shadow",
+            "stage=residual",
+            "stage.sequence=grasp_lift_box",
+            f"stage.imitator_ckpt.right={imitator}",
+            "algo.lr=2e-4,5e-4",
+            "stage.total_frames=256",
+            "stage.env.num_envs=8",
+            "stage.eval_initial=false",
+            "logger.progress=false",
+            f"hydra.sweep.dir={sweep}",
+        ],
+        cwd=tmp_path,
+        timeout=600,
+    )
+    results = sorted(sweep.glob("*/result.json"))
+    assert len(results) == 2
+    assert all(Path(json.loads(r.read_text())["checkpoint"]).exists() for r in results)
+    configs = sorted((r.parent / "resolved_config.yaml").read_text().split("\n  lr: ")[1].split()[0] for r in results)
+    assert configs == ["0.0002", "0.0005"]
