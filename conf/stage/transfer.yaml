@@ -1,7 +1,7 @@
 # The main job: transfer a sequence (default: the bundled 60-frame grasp-and-lift) to the hand with a residual
 # policy on the bundled pretrained imitators, then roll out the trained policy and Retarget-Only deterministically,
 # score them (table.md/csv), export the rollout (dexmanipnet/), render it (rollout.mp4) and plot
-# (tracking_errors.png, training_curves.png). About ten minutes on 2 CPU cores.
+# (tracking_errors.png, training_curves.png). About 2.5 minutes on 2 CPU cores (134 s measured, 400k frames).
 defaults:
   - residual_schema
   - _self_
