@@ -10,12 +10,8 @@ from omegaconf import OmegaConf
 from tensordict.nn import InteractionType, set_interaction_type
 
 from maniptrans.config import (
-    AlgoConfig,
-    CollectorConfig,
     EnvConfig,
     ImitatorStageConfig,
-    LoggerConfig,
-    NetworkConfig,
     ResidualStageConfig,
     SimConfig,
 )
@@ -25,35 +21,17 @@ from maniptrans.envs.tracking import TrackingEnv
 from maniptrans.eval.evaluate import _find_sequence, evaluate_policy
 from maniptrans.rl.checkpoint import load_checkpoint
 from maniptrans.rl.loading import load_policy, method_name, resolve_checkpoints
-from maniptrans.rl.train import build_imitator_policy, build_residual_policy, train
+from maniptrans.rl.train import build_imitator_policy, build_residual_policy
 from tests.integration.test_cli import run_app
 from tests.sequences import fk_sequence
+from tests.tiny_training import tiny_algo, train_tiny
 
-TINY = OmegaConf.structured(
-    AlgoConfig(
-        network=NetworkConfig(encoder=[], trunk=[32], log_std_init=-1.0),
-        epochs=1,
-        horizon=8,
-        minibatch_size=32,
-        early_stop_slope=None,
-    )
-)
+TINY = tiny_algo(minibatch_size=32)
 T = 30
 
 
 def _train(env, policy, stage, run_dir, meta, resolved):
-    return train(
-        env,
-        policy,
-        TINY,
-        OmegaConf.structured(CollectorConfig()),
-        OmegaConf.structured(LoggerConfig(progress=False)),
-        stage,
-        run_dir,
-        meta,
-        resolved,
-        None,
-    )
+    return train_tiny(env, policy, stage, run_dir, meta, resolved, algo=TINY)
 
 
 @pytest.fixture(scope="module")

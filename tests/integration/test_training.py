@@ -5,46 +5,15 @@ from pathlib import Path
 import torch
 from omegaconf import OmegaConf
 
-from maniptrans.config import (
-    AlgoConfig,
-    CollectorConfig,
-    EnvConfig,
-    ImitatorStageConfig,
-    LoggerConfig,
-    NetworkConfig,
-    ResidualStageConfig,
-    SimConfig,
-)
+from maniptrans.config import EnvConfig, ImitatorStageConfig, ResidualStageConfig, SimConfig
 from maniptrans.embodiments import load_embodiment
 from maniptrans.envs.tracking import TrackingEnv
 from maniptrans.rl.checkpoint import latest_checkpoint, load_checkpoint
-from maniptrans.rl.train import build_imitator_policy, build_residual_policy, train
+from maniptrans.rl.train import build_imitator_policy, build_residual_policy
 from tests.sequences import fk_sequence
+from tests.tiny_training import tiny_algo, train_tiny
 
-TINY = OmegaConf.structured(
-    AlgoConfig(
-        network=NetworkConfig(encoder=[], trunk=[32], log_std_init=-1.0),
-        epochs=1,
-        horizon=8,
-        minibatch_size=64,
-        early_stop_slope=None,
-    )
-)
-
-
-def run(env, policy, stage, run_dir, meta):
-    return train(
-        env,
-        policy,
-        TINY,
-        OmegaConf.structured(CollectorConfig()),
-        OmegaConf.structured(LoggerConfig(progress=False)),
-        stage,
-        run_dir,
-        meta,
-        {},
-        None,
-    )
+TINY = tiny_algo()
 
 
 def test_imitator_then_residual(tmp_path: Path):
@@ -54,7 +23,9 @@ def test_imitator_then_residual(tmp_path: Path):
     env = TrackingEnv(emb, [seq], OmegaConf.structured(EnvConfig(num_envs=8)), sim, ["right"], [init])
     policy = build_imitator_policy(env, TINY.network)
     stage = OmegaConf.structured(ImitatorStageConfig(total_frames=8 * 8 * 3, checkpoint_every=1))
-    res = run(env, policy, stage, tmp_path / "imitator", {"task": "imitator", "embodiment": "mano", "side": "right"})
+    res = train_tiny(
+        env, policy, stage, tmp_path / "imitator", {"task": "imitator", "embodiment": "mano", "side": "right"}
+    )
     assert res["iterations"] == 3 and res["frames"] == 192
     ckpt = latest_checkpoint(tmp_path / "imitator" / "checkpoints")
     assert ckpt is not None and load_checkpoint(ckpt)["ppo_state"]["iteration"] == 3
@@ -63,7 +34,7 @@ def test_imitator_then_residual(tmp_path: Path):
     # resume continues from the latest checkpoint
     stage2 = OmegaConf.merge(stage, {"resume": True, "total_frames": 8 * 8 * 5})
     env2 = TrackingEnv(emb, [seq], OmegaConf.structured(EnvConfig(num_envs=8)), sim, ["right"], [init])
-    res2 = run(
+    res2 = train_tiny(
         env2,
         build_imitator_policy(env2, TINY.network),
         stage2,
@@ -81,6 +52,6 @@ def test_imitator_then_residual(tmp_path: Path):
     assert torch.allclose(net(*groups)[0], net.base_action(*groups), atol=0.05)
     frozen = [p.clone() for p in net.base.parameters()]
     rstage = OmegaConf.structured(ResidualStageConfig(total_frames=8 * 8 * 2, checkpoint_every=1))
-    res3 = run(renv, rpol, rstage, tmp_path / "residual", {"task": "residual", "embodiment": "mano"})
+    res3 = train_tiny(renv, rpol, rstage, tmp_path / "residual", {"task": "residual", "embodiment": "mano"})
     assert res3["iterations"] == 2
     assert all(torch.equal(a, b) for a, b in zip(frozen, net.base.parameters(), strict=True))
