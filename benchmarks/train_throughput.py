@@ -48,9 +48,10 @@ def algo_preset(name: str):
     return OmegaConf.merge(OmegaConf.structured(AlgoConfig()), preset, {"early_stop_slope": None})
 
 
-def run(env, policy, algo, stage, run_dir: Path) -> dict:
-    frames = env.cfg.num_envs * algo.horizon * stage.iterations
-    stage_cfg = OmegaConf.merge(stage.cfg, {"total_frames": frames, "checkpoint_every": 10**6})
+def run(env, policy, algo, stage_cfg, meta: dict, iterations: int, run_dir: Path) -> dict:
+    """Train for ``iterations`` PPO iterations (no checkpoints on the way, no evaluation)."""
+    frames = env.cfg.num_envs * algo.horizon * iterations
+    stage_cfg = OmegaConf.merge(stage_cfg, {"total_frames": frames, "checkpoint_every": 10**6})
     return train(
         env,
         policy,
@@ -59,17 +60,10 @@ def run(env, policy, algo, stage, run_dir: Path) -> dict:
         OmegaConf.structured(LoggerConfig(progress=False)),
         stage_cfg,
         run_dir,
-        stage.meta,
+        meta,
         {},
         None,
     )
-
-
-class Stage:
-    """A stage config, checkpoint meta and iteration count for :func:`run`."""
-
-    def __init__(self, cfg, meta, iterations):
-        self.cfg, self.meta, self.iterations = cfg, meta, iterations
 
 
 def row(task: str, net: str, result: dict) -> str:
@@ -114,13 +108,8 @@ def main() -> None:
             icfg = OmegaConf.structured(stage)
             env = TrackingEnv(emb, hand_only, icfg.env, sim, ["right"], inits_imitator)
             meta = {"task": "imitator", "embodiment": "inspire", "side": "right"}
-            result = run(
-                env,
-                build_imitator_policy(env, algo.network),
-                algo,
-                Stage(icfg, meta, args.iterations),
-                Path(tmp) / f"imitator_{net}",
-            )
+            policy = build_imitator_policy(env, algo.network)
+            result = run(env, policy, algo, icfg, meta, args.iterations, Path(tmp) / f"imitator_{net}")
             print(row("imitator", net, result), flush=True)
             bundled = ROOT / "embodiments" / "inspire" / "imitator_right.pt"
             imitator = result["checkpoint"]
@@ -134,7 +123,7 @@ def main() -> None:
             renv = TrackingEnv(emb, sample, rcfg.env, sim, ["right"], inits_residual)
             policy = build_residual_policy(renv, algo.network, {"right": imitator})
             rmeta = {"task": "residual", "embodiment": "inspire", "sides": ["right"]}
-            result = run(renv, policy, algo, Stage(rcfg, rmeta, args.iterations), Path(tmp) / f"residual_{net}")
+            result = run(renv, policy, algo, rcfg, rmeta, args.iterations, Path(tmp) / f"residual_{net}")
             print(row("residual", net, result), flush=True)
 
 

@@ -174,10 +174,11 @@ def transfer_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
 
     trained = _train_residual(cfg, run_dir)
     result, seq = trained.result, trained.seq
-    methods = {trained.meta["method"]: (trained.eval_env, trained.actor)}
-    if cfg.stage.base != "retarget":  # Retarget-Only on the same sequence, for comparison
-        retarget_env = trained.eval_env_with(task="residual")
-        methods["retarget_only"] = (lambda: retarget_env, RetargetOnlyPolicy(retarget_env))
+    retarget_env = trained.make_env(task="residual")  # Retarget-Only on the same sequence, for comparison
+    methods = {
+        trained.meta["method"]: (trained.make_env, trained.actor),
+        "retarget_only": (lambda: retarget_env, RetargetOnlyPolicy(retarget_env)),
+    }
     report = write_report(
         methods,
         seq,
@@ -205,15 +206,7 @@ class TrainedResidual:
     embodiment: Any
     seq: Any
     meta: dict[str, Any]
-    make_env: Callable[..., Any]
-
-    def eval_env(self):
-        """A fresh one-env evaluation env of the trained task."""
-        return self.make_env()
-
-    def eval_env_with(self, **changes):
-        """A fresh one-env evaluation env with env settings changed (e.g. ``task``)."""
-        return self.make_env(**changes)
+    make_env: Callable[..., Any]  # (**env changes) -> a fresh one-env evaluation env of the trained task
 
 
 def _train_residual(cfg: DictConfig, run_dir: Path) -> TrainedResidual:
