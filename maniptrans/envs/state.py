@@ -9,7 +9,6 @@ import numpy as np
 import torch
 
 from maniptrans.config import SimConfig
-from maniptrans.geometry import quat_apply
 from maniptrans.sim.backend import SimBackend
 from maniptrans.sim.scene import Scene
 
@@ -60,7 +59,11 @@ class SimState:
 
 
 class StateReader:
-    """Index arrays into a scene's model, and :meth:`read` to gather a :class:`SimState` from a backend.
+    """Column indices into a scene's arrays, and :meth:`read` to gather a :class:`SimState` from a backend.
+
+    Every backend array is read with one ``index_select`` over precomputed columns (hands stacked in ``sides``
+    order), and the pieces of the state are views of those gathers: the step's state costs a dozen small ops.
+    Body points come from MuJoCo's own kinematics (the scene's point sites), angular velocities from ``cvel``.
 
     Args:
         scene: the compiled scene.
@@ -72,40 +75,41 @@ class StateReader:
         m = scene.model
         self.sides = sides
         hands = [scene.hands[s] for s in sides]
-        self.qpos_root = torch.tensor([list(range(h.qpos_root.start, h.qpos_root.stop)) for h in hands])  # (H, 7)
-        self.dof_root = torch.tensor([list(range(h.dof_root.start, h.dof_root.stop)) for h in hands])  # (H, 6)
-        self.qpos_joints = torch.tensor(np.stack([h.qpos_joints for h in hands]))  # (H, n)
-        self.dof_joints = torch.tensor(np.stack([h.dof_joints for h in hands]))
-        self.joint_act = torch.tensor(np.stack([h.joint_actuators for h in hands]))
+        objs = list(scene.objects.values())
+        H, K = len(hands), len(objs)
+        self.n_joints = len(hands[0].qpos_joints)
+        self.num_points = len(hands[0].point_sites)
+
+        def cols(parts) -> torch.Tensor:
+            flat = [np.asarray(p, dtype=np.int64).ravel() for p in parts]
+            return torch.from_numpy(np.concatenate(flat) if flat else np.zeros(0, np.int64))
+
+        def arange(sl: slice, n: int | None = None) -> np.ndarray:
+            return np.arange(sl.start, sl.start + (n or sl.stop - sl.start))
+
+        # qpos: [root pose (H, 7) | joints (H, n) | object pose (K, 7)]; qvel: [root linear (H, 3) | joints | obj]
+        self.qpos_cols = cols([arange(h.qpos_root) for h in hands] + [h.qpos_joints for h in hands])
+        self.qpos_cols = torch.cat([self.qpos_cols, cols([arange(o.qpos) for o in objs])])
+        self.qvel_cols = cols([arange(h.dof_root, 3) for h in hands] + [h.dof_joints for h in hands])
+        self.qvel_cols = torch.cat([self.qvel_cols, cols([arange(o.dof, 3) for o in objs])])
+        self.site_cols = cols([np.concatenate([h.point_sites, h.tip_sites]) for h in hands])  # (H (P + 5),)
+        self.ang_bodies = cols([[h.root_body for h in hands], [o.body for o in objs]])  # (H + K,) cvel rows
+        self.joint_act = torch.tensor(np.stack([h.joint_actuators for h in hands]))  # (H, n)
         self.wrist_act = torch.tensor(np.stack([h.wrist_actuators for h in hands]))  # (H, 6)
-        self.root_body = torch.tensor([h.root_body for h in hands])
-
-        def body_ids(h, links):
-            return [m.body(f"{h.prefix}{h.hand.tree.link_names[i]}").id for i in links]
-
-        self.point_body = torch.tensor([body_ids(h, h.hand.keypoint_points[1]) for h in hands])  # (H, P)
-        self.point_offset = torch.stack([h.hand.keypoint_points[2] for h in hands]).double()  # (H, P, 3)
-        self.tip_body = torch.tensor([body_ids(h, h.hand.fingertip_points[0]) for h in hands])  # (H, 5)
-        self.tip_offset = torch.stack([h.hand.fingertip_points[1] for h in hands]).double()
+        self.joint_act_cols, self.wrist_act_cols = self.joint_act.flatten(), self.wrist_act.flatten()
+        self.qpos_root = torch.tensor(np.stack([arange(h.qpos_root) for h in hands]))  # (H, 7)
+        self.dof_root = torch.tensor(np.stack([arange(h.dof_root) for h in hands]))  # (H, 6)
+        self.qpos_joints = torch.tensor(np.stack([h.qpos_joints for h in hands]))  # (H, n)
         self.contact_sensors = torch.tensor(np.stack([h.contact_sensors for h in hands]))  # (H, 5, K)
+        self.contact_cols = (self.contact_sensors[..., None] + torch.arange(1, 4)).flatten()  # (H 5 K 3,) forces
         gear = torch.as_tensor(m.actuator_gear)[self.wrist_act]  # (H, 6, 6): each motor's wrench direction
         self.force_gear = gear[:, :3, :3].diagonal(dim1=-2, dim2=-1).double()  # (H, 3) N per unit command
         self.torque_gear = gear[:, 3:, 3:6].diagonal(dim1=-2, dim2=-1).double()  # (H, 3) N m per unit command
-        objs = list(scene.objects.values())
-        self.obj_qpos = torch.tensor([list(range(o.qpos.start, o.qpos.stop)) for o in objs]).reshape(len(objs), 7)
-        self.obj_dof = torch.tensor([list(range(o.dof.start, o.dof.stop)) for o in objs]).reshape(len(objs), 6)
+        self.obj_qpos = torch.tensor([list(range(o.qpos.start, o.qpos.stop)) for o in objs]).reshape(K, 7)
+        self.obj_dof = torch.tensor([list(range(o.dof.start, o.dof.stop)) for o in objs]).reshape(K, 6)
         self.obj_body = torch.tensor([o.body for o in objs], dtype=torch.long)
         self.obj_mass = torch.tensor([float(m.body_subtreemass[o.body]) for o in objs])
         self.dt_control = sim.timestep * sim.substeps
-
-    def points_at(
-        self, b: SimBackend, bodies: torch.Tensor, offsets: torch.Tensor, ids: torch.Tensor | None = None
-    ) -> torch.Tensor:
-        """World positions ``(N, H, P, 3)`` of points fixed to ``bodies`` ``(H, P)`` with ``offsets`` (rows
-        ``ids`` only when given)."""
-        xpos, xquat = (b.xpos, b.xquat) if ids is None else (b.xpos[ids], b.xquat[ids])
-        pos, quat = xpos[:, bodies].double(), xquat[:, bodies].double()
-        return pos + quat_apply(quat, offsets.to(pos).expand_as(pos))
 
     def read(self, b: SimBackend, prev_points: torch.Tensor | None, ids: torch.Tensor | None = None) -> SimState:
         """Gather the state after a step (or a reset) from backend ``b``.
@@ -117,42 +121,42 @@ class StateReader:
             ids: read only these simulations (``(K,)``); all when None.
         """
 
-        def rows(x: torch.Tensor) -> torch.Tensor:
-            return (x if ids is None else x[ids]).double()  # float32 on the GPU backend
+        def gather(x: torch.Tensor, cols: torch.Tensor) -> torch.Tensor:
+            x = x if ids is None else x.index_select(0, ids)
+            return x.index_select(1, cols).double()  # float32 on the GPU backend
 
-        qpos, qvel, ctrl = rows(b.qpos), rows(b.qvel), rows(b.ctrl)
-        root_q = qpos[:, self.qpos_root]
-        root_v = qvel[:, self.dof_root]
-        quat = root_q[..., 3:]
-        points = self.points_at(b, self.point_body, self.point_offset, ids)
-        pv = torch.zeros_like(points) if prev_points is None else (points - prev_points) / self.dt_control
-        wrist_cmd = ctrl[:, self.wrist_act]
-        sd = rows(b.sensordata)
-        if self.contact_sensors.shape[-1]:
-            adr = self.contact_sensors[..., None] + torch.arange(1, 4)  # (H, 5, K, 3)
-            contact = sd[:, adr].sum(-2)  # sum over objects -> (N, H, 5, 3)
+        H, n, P, K = len(self.sides), self.n_joints, self.num_points, len(self.obj_body)
+        qpos, qvel = gather(b.qpos, self.qpos_cols), gather(b.qvel, self.qvel_cols)
+        N = qpos.shape[0]
+        root_q = qpos[:, : 7 * H].view(N, H, 7)
+        sites = gather(b.site_xpos, self.site_cols).view(N, H, P + 5, 3)
+        points, tips = sites[:, :, :P], sites[:, :, P:]
+        ang = gather(b.cvel, self.ang_bodies)[..., :3]  # (N, H + K, 3) world angular velocities
+        wrist_cmd = gather(b.ctrl, self.wrist_act_cols).view(N, H, 6)
+        if K:
+            contact = gather(b.sensordata, self.contact_cols).view(N, H, 5, K, 3).sum(-2)  # summed over objects
         else:
-            contact = torch.zeros(qpos.shape[0], len(self.sides), 5, 3, dtype=qpos.dtype)
+            contact = qpos.new_zeros(N, H, 5, 3)
         state = SimState(
             root_pos=root_q[..., :3],
-            root_quat=quat,
-            root_lin_vel=root_v[..., :3],
-            root_ang_vel=quat_apply(quat, root_v[..., 3:]),  # free-joint angular velocity is body-local
-            q=qpos[:, self.qpos_joints],
-            dq=qvel[:, self.dof_joints],
+            root_quat=root_q[..., 3:],
+            root_lin_vel=qvel[:, : 3 * H].view(N, H, 3),
+            root_ang_vel=ang[:, :H],
+            q=qpos[:, 7 * H : (7 + n) * H].view(N, H, n),
+            dq=qvel[:, 3 * H : (3 + n) * H].view(N, H, n),
             points=points,
-            points_vel=pv,
-            tips=self.points_at(b, self.tip_body, self.tip_offset, ids),
-            joint_torque=rows(b.actuator_force)[:, self.joint_act],
+            points_vel=torch.zeros_like(points) if prev_points is None else (points - prev_points) / self.dt_control,
+            tips=tips,
+            joint_torque=gather(b.actuator_force, self.joint_act_cols).view(N, H, n),
             wrist_force=wrist_cmd[..., :3] * self.force_gear,
             wrist_torque=wrist_cmd[..., 3:] * self.torque_gear,
             contact_force=contact,
         )
-        if len(self.obj_body):
-            oq, ov = qpos[:, self.obj_qpos], qvel[:, self.obj_dof]
-            state.obj_pos, state.obj_quat = oq[..., :3], oq[..., 3:]
-            state.obj_lin_vel = ov[..., :3]
-            state.obj_ang_vel = quat_apply(oq[..., 3:], ov[..., 3:])
-            state.obj_com = rows(b.xipos)[:, self.obj_body]
+        if K:
+            obj_q = qpos[:, (7 + n) * H :].view(N, K, 7)
+            state.obj_pos, state.obj_quat = obj_q[..., :3], obj_q[..., 3:]
+            state.obj_lin_vel = qvel[:, (3 + n) * H :].view(N, K, 3)
+            state.obj_ang_vel = ang[:, H:]
+            state.obj_com = gather(b.xipos, self.obj_body)
             state.obj_mass = self.obj_mass
         return state

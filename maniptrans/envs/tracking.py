@@ -288,8 +288,8 @@ class TrackingEnv(EnvBase):
         self._write_ctrl(ids)
         self.needs_reset[ids] = False
         # read the reset envs only; their body-point velocities start at the reference ones
-        points = r.points_at(self.backend, r.point_body, r.point_offset, ids)
-        new = r.read(self.backend, points - self.bank.points_vel[s, t].double() * self.dt, ids)
+        new = r.read(self.backend, None, ids)
+        new.points_vel = self.bank.points_vel[s, t].to(new.points)
         if self.state is None or len(ids) == self.cfg.num_envs:
             self.state = new if len(ids) == self.cfg.num_envs else r.read(self.backend, None)
             self.prev_points = self.state.points.clone()

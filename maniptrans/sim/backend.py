@@ -66,6 +66,17 @@ class SimBackend(ABC):
 
     @property
     @abstractmethod
+    def site_xpos(self) -> torch.Tensor:
+        """``(N, nsite, 3)`` site positions (m), as of the last step or forward."""
+
+    @property
+    @abstractmethod
+    def cvel(self) -> torch.Tensor:
+        """``(N, nbody, 6)`` body velocities ``[angular (rad/s), linear (m/s)]`` in world orientation (the linear
+        part at the subtree centre of mass; the angular part is the body's world angular velocity)."""
+
+    @property
+    @abstractmethod
     def actuator_force(self) -> torch.Tensor:
         """``(N, nu)`` actuator forces (N or N m)."""
 

@@ -24,7 +24,19 @@ class CPUBackend(SimBackend):
         nthread: worker threads (0: all CPUs).
     """
 
-    FIELDS = ("qpos", "qvel", "ctrl", "xpos", "xquat", "xipos", "actuator_force", "sensordata", "time")
+    FIELDS = (
+        "qpos",
+        "qvel",
+        "ctrl",
+        "xpos",
+        "xquat",
+        "xipos",
+        "site_xpos",
+        "cvel",
+        "actuator_force",
+        "sensordata",
+        "time",
+    )
 
     def __init__(self, model: mujoco.MjModel, num_envs: int, nthread: int = 0):
         super().__init__(model, num_envs)
@@ -47,6 +59,8 @@ class CPUBackend(SimBackend):
     xpos = property(lambda self: self._views["xpos"])
     xquat = property(lambda self: self._views["xquat"])
     xipos = property(lambda self: self._views["xipos"])
+    site_xpos = property(lambda self: self._views["site_xpos"])
+    cvel = property(lambda self: self._views["cvel"])
     actuator_force = property(lambda self: self._views["actuator_force"])
     sensordata = property(lambda self: self._views["sensordata"])
     time = property(lambda self: self._views["time"])

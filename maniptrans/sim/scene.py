@@ -49,6 +49,8 @@ class HandIndex:
     joint_actuators: np.ndarray  # (n_joints,)
     bodies: np.ndarray  # (n_bodies,) every body of the hand
     contact_bodies: np.ndarray  # (5,) body ids of the declared contact bodies
+    point_sites: np.ndarray  # (P,) site ids of the keypoint map's body points (MuJoCo computes their positions)
+    tip_sites: np.ndarray  # (5,) site ids of the fingertip points (thumb..pinky)
     contact_sensors: np.ndarray  # (5, n_objects) sensordata addresses of [found, fx, fy, fz] per (body, object)
 
 
@@ -96,6 +98,7 @@ def _add_hand(spec: mujoco.MjSpec, hand: Hand, side: str, emb: Embodiment, sim: 
     body = frame.attach_body(root, prefix, "")
     body.add_freejoint(name=f"{prefix}root")
     body.add_site(name=f"{prefix}root_site")
+    _add_point_sites(spec, hand, prefix)
     bit = HAND_BITS[side]
     affinity = OBJECT_BIT | (TABLE_BIT if sim.hand_table_contact else 0) | (bit if emb.cfg.self_collision else 0)
     for b in [body, *body.find_all(mujoco.mjtObj.mjOBJ_BODY)]:
@@ -126,6 +129,22 @@ def _add_hand(spec: mujoco.MjSpec, hand: Hand, side: str, emb: Embodiment, sim: 
     for jn in hand.joint_names:
         act = spec.add_actuator(name=f"{prefix}{jn}", trntype=mujoco.mjtTrn.mjTRN_JOINT, target=f"{prefix}{jn}")
         act.set_to_position(kp=1.0, kv=0.1, inheritrange=True)
+
+
+def _point_site_names(hand: Hand, prefix: str) -> tuple[list[str], list[str]]:
+    P = len(hand.keypoint_points[0])
+    return [f"{prefix}point{i}" for i in range(P)], [f"{prefix}tip{i}" for i in range(5)]
+
+
+def _add_point_sites(spec: mujoco.MjSpec, hand: Hand, prefix: str) -> None:
+    """One site per tracked body point and fingertip point, so that MuJoCo's kinematics gives their world
+    positions (``site_xpos``); invisible (group 5), no effect on the physics."""
+    names = hand.tree.link_names
+    _, links, offsets = hand.keypoint_points
+    tip_links, tip_offsets = hand.fingertip_points
+    point_names, tip_names = _point_site_names(hand, prefix)
+    for name, link, off in [*zip(point_names, links, offsets), *zip(tip_names, tip_links, tip_offsets)]:
+        spec.body(prefix + names[int(link)]).add_site(name=name, pos=off.double().tolist(), size=[0.002] * 3, group=5)
 
 
 def _add_object(spec: mujoco.MjSpec, obj: RigidObject, pos, quat, sim: SimConfig) -> None:
@@ -247,6 +266,7 @@ def _index_hand(model: mujoco.MjModel, emb: Embodiment, side: str, objects: list
     joints = [model.joint(prefix + n) for n in hand.joint_names]
     root_body = model.body(prefix + hand.root_body).id
     bodies = [b for b in range(model.nbody) if model.body_rootid[b] == root_body]
+    point_names, tip_names = _point_site_names(hand, prefix)
     return HandIndex(
         side=side,
         hand=hand,
@@ -269,6 +289,8 @@ def _index_hand(model: mujoco.MjModel, emb: Embodiment, side: str, objects: list
             ],
             dtype=np.int64,
         ).reshape(len(emb.cfg.contact_bodies), len(objects)),
+        point_sites=np.array([model.site(n).id for n in point_names], dtype=np.int64),
+        tip_sites=np.array([model.site(n).id for n in tip_names], dtype=np.int64),
     )
 
 

@@ -164,6 +164,8 @@ class WarpBackend(SimBackend):
             "xpos": wp.to_torch(d.xpos),
             "xquat": wp.to_torch(d.xquat),
             "xipos": wp.to_torch(d.xipos),
+            "site_xpos": wp.to_torch(d.site_xpos),
+            "cvel": wp.to_torch(d.cvel),
             "actuator_force": wp.to_torch(d.actuator_force),
             "sensordata": wp.to_torch(d.sensordata),
             "time": wp.to_torch(d.time),
@@ -182,6 +184,8 @@ class WarpBackend(SimBackend):
     xpos = property(lambda self: self._views["xpos"])
     xquat = property(lambda self: self._views["xquat"])
     xipos = property(lambda self: self._views["xipos"])
+    site_xpos = property(lambda self: self._views["site_xpos"])
+    cvel = property(lambda self: self._views["cvel"])
     actuator_force = property(lambda self: self._views["actuator_force"])
     sensordata = property(lambda self: self._views["sensordata"])
     time = property(lambda self: self._views["time"])

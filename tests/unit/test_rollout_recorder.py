@@ -63,7 +63,7 @@ def test_shapes_and_fields(setup):
     rollouts = record_rollouts(env, RetargetOnlyPolicy(env), "retarget_only", sequences=[seq])
     assert len(rollouts) == 2
     hi = env.scene.hands["right"]
-    n, B, P = env.n_joints, len(hi.bodies), env.reader.point_body.shape[1]
+    n, B, P = env.n_joints, len(hi.bodies), env.reader.num_points
     for r in rollouts:
         assert (r.sequence, r.method, r.embodiment, r.seq_len, r.start_frame) == (
             seq.name,
