@@ -76,7 +76,7 @@ class StateReader:
         self.sides = sides
         hands = [scene.hands[s] for s in sides]
         objs = list(scene.objects.values())
-        H, K = len(hands), len(objs)
+        K = len(objs)
         self.n_joints = len(hands[0].qpos_joints)
         self.num_points = len(hands[0].point_sites)
 

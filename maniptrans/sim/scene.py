@@ -143,7 +143,8 @@ def _add_point_sites(spec: mujoco.MjSpec, hand: Hand, prefix: str) -> None:
     _, links, offsets = hand.keypoint_points
     tip_links, tip_offsets = hand.fingertip_points
     point_names, tip_names = _point_site_names(hand, prefix)
-    for name, link, off in [*zip(point_names, links, offsets), *zip(tip_names, tip_links, tip_offsets)]:
+    points = [*zip(point_names, links, offsets, strict=True), *zip(tip_names, tip_links, tip_offsets, strict=True)]
+    for name, link, off in points:
         spec.body(prefix + names[int(link)]).add_site(name=name, pos=off.double().tolist(), size=[0.002] * 3, group=5)
 
 

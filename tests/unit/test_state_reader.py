@@ -44,7 +44,7 @@ def test_points_and_tips_match_the_body_poses(moving_env):
 
 
 def test_velocities_and_joints_match_the_generalized_state(moving_env):
-    env, b, r = moving_env, moving_env.backend, moving_env.reader
+    b, r = moving_env.backend, moving_env.reader
     s = r.read(b, None)
     root_q, root_v = b.qpos[:, r.qpos_root], b.qvel[:, r.dof_root]
     assert s.root_ang_vel.abs().max() > 1e-3  # the hands do turn
