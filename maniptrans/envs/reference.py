@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import torch
@@ -30,6 +31,22 @@ def aligned_init(hand: Hand, seq: Sequence, side: str) -> HandInit:
     h = seq.hands[side]
     pos, quat = hand.root_pose_from_wrist(h.wrist_pos, h.wrist_quat)
     return HandInit(pos, quat, hand.default_pose().expand(seq.num_frames, -1).clone())
+
+
+#: per-frame fields the tracking terms read (``q``: the retargeted joint angles; ``root_*``: the robot-root targets)
+TRACKED_FIELDS = (
+    "root_pos",
+    "root_quat",
+    "wrist_lin_vel",
+    "wrist_ang_vel",
+    "points",
+    "points_vel",
+    "tips",
+    "tip_dist",
+    "q",
+)
+OBJECT_FIELDS = ("obj_pos", "obj_quat", "obj_lin_vel", "obj_ang_vel")
+_TABLE_SOURCE = {"q": "init_q"}
 
 
 def _pad(x: torch.Tensor, T: int) -> torch.Tensor:
@@ -110,31 +127,62 @@ class ReferenceBank:
         self.obj_quat = stack_obj("quat")
         self.obj_lin_vel = stack_obj("lin_vel")
         self.obj_ang_vel = stack_obj("ang_vel")
+        # robot-root targets: the wrist itself until the environment sets them (set_root_targets)
+        self.root_pos, self.root_quat = self.wrist_pos, self.wrist_quat
+        self._table: torch.Tensor | None = None
+        self._layout: dict[str, tuple[int, int, tuple[int, ...]]] = {}
+
+    def set_root_targets(self, pos: torch.Tensor, quat: torch.Tensor) -> None:
+        """The robot-root targets ``(S, T, H, 3)`` and ``(S, T, H, 4)`` that :meth:`frame` returns as ``root_*``."""
+        self.root_pos, self.root_quat = pos, quat
+        self._table = None
+
+    def _build_table(self) -> None:
+        """Pack every tracked field into one ``(S T, D)`` float32 table: a lookup is then one gather."""
+        S, T = self.wrist_pos.shape[:2]
+        fields = TRACKED_FIELDS + (OBJECT_FIELDS if self.obj_pos is not None else ())
+        parts, col = [], 0
+        for name in fields:
+            x = getattr(self, _TABLE_SOURCE.get(name, name))
+            shape = tuple(x.shape[2:])
+            width = math.prod(shape)
+            parts.append(x.reshape(S, T, width).float())
+            self._layout[name] = (col, col + width, shape)
+            col += width
+        self._table = torch.cat(parts, -1).reshape(S * T, col)
+
+    def lookup(self, seq: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
+        """``(N, D)`` float64 packed reference rows at frames ``t`` ``(N,)`` of sequences ``seq`` ``(N,)`` (clamped
+        to each length); :meth:`unpack` names them."""
+        if self._table is None:
+            self._build_table()
+        t = torch.minimum(t, self.length[seq] - 1)
+        return self._table.index_select(0, seq * self.wrist_pos.shape[1] + t).double()
+
+    def unpack(self, rows: torch.Tensor) -> dict[str, torch.Tensor]:
+        """Views ``{field: (N, ...)}`` of packed rows ``(N, D)`` from :meth:`lookup`."""
+        N = rows.shape[0]
+        return {k: rows[:, a:b].view(N, *shape) for k, (a, b, shape) in self._layout.items()}
 
     @property
     def num_sequences(self) -> int:
         """``S``."""
         return len(self.names)
 
-    def frame(self, seq: torch.Tensor, t: torch.Tensor) -> dict[str, torch.Tensor]:
-        """Reference values at frames ``t`` ``(N,)`` of sequences ``seq`` ``(N,)`` (clamped to each length)."""
-        t = torch.minimum(t, self.length[seq] - 1)
-        out = {
-            k: getattr(self, k)[seq, t]
-            for k in (
-                "wrist_pos",
-                "wrist_quat",
-                "wrist_lin_vel",
-                "wrist_ang_vel",
-                "joints",
-                "points",
-                "points_vel",
-                "tips",
-                "tip_dist",
-            )
-        }
-        if self.obj_pos is not None:
-            out.update({k: getattr(self, k)[seq, t] for k in ("obj_pos", "obj_quat", "obj_lin_vel", "obj_ang_vel")})
+    def frame(self, seq: torch.Tensor, t: torch.Tensor, extra: tuple[str, ...] = ()) -> dict[str, torch.Tensor]:
+        """Reference values (float64) at frames ``t`` ``(N,)`` of sequences ``seq`` ``(N,)`` (clamped to each length).
+
+        Args:
+            seq: ``(N,)`` sequence indices.
+            t: ``(N,)`` frames.
+            extra: other per-frame fields to gather too, e.g. ``("joints", "wrist_pos")``.
+
+        Returns:
+            ``{field: (N, ...)}``: :data:`TRACKED_FIELDS` (and :data:`OBJECT_FIELDS` with objects), plus ``extra``.
+        """
+        out = self.unpack(self.lookup(seq, t))
+        tc = torch.minimum(t, self.length[seq] - 1)
+        out.update({k: getattr(self, k)[seq, tc].double() for k in extra})
         return out
 
 

@@ -155,12 +155,9 @@ class TrackingEnv(EnvBase):
         # the wrist targets: the retargeted robot root when initial states come from retargeting (consistent with
         # the finger targets it was fitted to), else the human wrist through the embodiment's alignment
         if self.retargeted:
-            self.bank.root_pos, self.bank.root_quat = (
-                self.bank.init_root_pos.double(),
-                self.bank.init_root_quat.double(),
-            )
+            self.bank.set_root_targets(self.bank.init_root_pos, self.bank.init_root_quat)
         else:
-            self.bank.root_pos, self.bank.root_quat = self._root_targets(hands)
+            self.bank.set_root_targets(*self._root_targets(hands))
 
     def _root_targets(self, hands):
         pos, quat = [], []
@@ -186,6 +183,9 @@ class TrackingEnv(EnvBase):
         self.generator = torch.Generator().manual_seed(self.cfg.seed)
         self.state: SimState | None = None
         self._last: TensorDict | None = None  # the last outputs (observations, reward terms, info)
+        self._next_rows: torch.Tensor | None = None  # (N, D) packed reference at each env's next frame
+        self._next_key = torch.zeros(N, dtype=torch.long)  # its (sequence, frame), as seq * stride + frame
+        self._key_stride = int(self.bank.length.max()) + 2
 
     def _make_specs(self) -> None:
         N = self.cfg.num_envs
@@ -227,14 +227,28 @@ class TrackingEnv(EnvBase):
         )
 
     # ------------------------------------------------------------------ reference
-    def _ref(self, t: torch.Tensor, seq: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
-        seq = self.seq if seq is None else seq
-        ref = self.bank.frame(seq, t)
-        tc = torch.minimum(t, self.bank.length[seq] - 1)
-        ref["root_pos"] = self.bank.root_pos[seq, tc]
-        ref["root_quat"] = self.bank.root_quat[seq, tc]
-        ref["q"] = self.bank.init_q[seq, tc]  # retargeted joint angles
-        return {k: v.double() for k, v in ref.items()}
+    def reference(self, t: torch.Tensor, seq: torch.Tensor | None = None, extra=()) -> dict[str, torch.Tensor]:
+        """Reference values (float64) at frames ``t`` ``(N,)`` of sequences ``seq`` (default: each env's); see
+        :meth:`ReferenceBank.frame`."""
+        return self.bank.frame(self.seq if seq is None else seq, t, extra)
+
+    def _next_reference(self, ids: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
+        """The reference at each env's next frame (what its observation shows); kept, as the next step's reward
+        frame, in packed rows that a reset updates for its envs only."""
+        if ids is None:
+            self._next_rows = self.bank.lookup(self.seq, self.t + 1)
+            self._next_key = self.seq * self._key_stride + self.t + 1
+            return self.bank.unpack(self._next_rows)
+        rows = self.bank.lookup(self.seq[ids], self.t[ids] + 1)
+        self._next_rows[ids] = rows
+        self._next_key[ids] = self.seq[ids] * self._key_stride + self.t[ids] + 1
+        return self.bank.unpack(rows)
+
+    def _current_reference(self) -> dict[str, torch.Tensor]:
+        """The reference at each env's frame ``t``: the rows kept by the last observation when they match."""
+        if self._next_rows is not None and torch.equal(self._next_key, self.seq * self._key_stride + self.t):
+            return self.bank.unpack(self._next_rows)
+        return self.reference(self.t)
 
     # ------------------------------------------------------------------ reset
     def _reset_envs(self, ids: torch.Tensor) -> None:
@@ -367,7 +381,7 @@ class TrackingEnv(EnvBase):
         s = self.reader.read(self.backend, self.prev_points)
         self.prev_points = s.points.clone()
         self.state = s
-        ref = self._ref(self.t)
+        ref = self._current_reference()
         terms = self._rewards(s, ref)
         reward = torch.stack(list(terms.values())).sum(0)
         fails = self._terminations(s, ref)
@@ -416,9 +430,9 @@ class TrackingEnv(EnvBase):
     def _observations(self, ids: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
         """Observation groups of every env, or of envs ``ids`` only."""
         if ids is None:
-            state, ref, ctx = self.state, self._ref(self.t + 1), self.obs_ctx
+            state, ref, ctx = self.state, self._next_reference(), self.obs_ctx
         else:
-            state, ref = self.state.rows(ids), self._ref(self.t[ids] + 1, self.seq[ids])
+            state, ref = self.state.rows(ids), self._next_reference(ids)
             ctx = dataclasses.replace(self.obs_ctx, gravity=self.obs_ctx.gravity[ids])
         return {k: torch.nan_to_num(fn(state, ref, ctx)).float() for k, fn in self.task.observations.items()}
 
@@ -433,7 +447,7 @@ class TrackingEnv(EnvBase):
         zeros = torch.zeros(N, 1, dtype=torch.bool)
         term_names = list(self.task.rewards) + list(self.reward_params.group_names)
         terms = terms or {k: torch.zeros(N) for k in term_names}
-        ref = ref if ref is not None else self._ref(t, seq)  # tracking errors (m) at the current frame
+        ref = ref if ref is not None else self.reference(t, seq)  # tracking errors (m) at the current frame
         joint_err = (state.points - ref["points"]).norm(dim=-1).mean((-1, -2))
         tip_err = (state.tips - ref["tips"]).norm(dim=-1).mean((-1, -2))
         if self.num_objects:  # m and rad, mean over objects

@@ -27,6 +27,6 @@ class RetargetOnlyPolicy(nn.Module):
 
     def forward(self, td):
         env = self.env
-        action = retarget_action(env.state, env._ref(env.t + 1), env.obs_ctx, self.gains)
+        action = retarget_action(env.state, env.reference(env.t + 1), env.obs_ctx, self.gains)
         td["action"] = action.reshape(env.cfg.num_envs, -1).float()
         return td

@@ -191,7 +191,7 @@ def record_rollouts(env, policy, method: str, max_frames: int | None = None, seq
     frames: list[dict[str, np.ndarray]] = []
 
     def snapshot(action: torch.Tensor | None, reward: torch.Tensor | None) -> dict[str, np.ndarray]:
-        s, ref, b = env.state, env._ref(env.t), env.backend
+        s, ref, b = env.state, env.reference(env.t, extra=("joints",)), env.backend
         out = {
             "root": torch.cat([s.root_pos, s.root_quat, s.root_lin_vel, s.root_ang_vel], -1),  # (N, H, 13)
             "q": s.q,
