@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import torch
 
+from maniptrans.envs.errors import contact_magnitudes
 from maniptrans.envs.state import SimState
 from maniptrans.geometry import quat_conj, quat_mul, quat_to_rotvec
 
@@ -90,7 +91,7 @@ def object_privileged(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
         ],
         -1,
     )  # (N, H, K, 17)
-    forces = torch.cat([s.contact_force, s.contact_force.norm(dim=-1, keepdim=True)], -1)  # (N, H, 5, 4)
+    forces = torch.cat([s.contact_force, contact_magnitudes(s)[..., None]], -1)  # (N, H, 5, 4)
     return _flat(torch.cat([per_obj.flatten(-2), forces.flatten(-2)], -1))
 
 

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import torch
 
+from maniptrans.envs.errors import contact_magnitudes, group_errors, object_angles, object_distances
 from maniptrans.envs.state import SimState
 from maniptrans.geometry import quat_angle
 
@@ -39,18 +40,6 @@ def exp_term(weight: float, decay: float, error: torch.Tensor) -> torch.Tensor:
     return weight * torch.exp(-decay * error)
 
 
-def point_distances(s: SimState, ref: dict) -> torch.Tensor:
-    """``(N, H, P)`` distance (m) of each tracked robot point to its human keypoint."""
-    return (s.points - ref["points"]).norm(dim=-1)
-
-
-def group_errors(s: SimState, ref: dict, p: RewardParams) -> torch.Tensor:
-    """``(N, H, G)`` mean distance per finger group (0 for a group without robot points)."""
-    d = point_distances(s, ref)
-    count = p.group_mask.sum(-1).clamp_min(1.0)
-    return torch.einsum("nhp,gp->nhg", d, p.group_mask) / count
-
-
 def wrist_pos(s: SimState, ref: dict, p: RewardParams) -> torch.Tensor:
     """Robot root vs its target from the human wrist: ``0.1 exp(-40 d)``."""
     return exp_term(*p.terms["wrist_pos"], (s.root_pos - ref["root_pos"]).norm(dim=-1)).sum(-1)
@@ -63,7 +52,7 @@ def wrist_rot(s: SimState, ref: dict, p: RewardParams) -> torch.Tensor:
 
 def fingers(s: SimState, ref: dict, p: RewardParams) -> dict[str, torch.Tensor]:
     """One term per finger group: ``w_g exp(-lambda_g mean d)`` (tips, level 1, level 2)."""
-    err = group_errors(s, ref, p)  # (N, H, G)
+    err = group_errors(s, ref, p.group_mask)  # (N, H, G)
     r = (p.group_weight * torch.exp(-p.group_decay * err)).sum(1)  # (N, G)
     return {name: r[:, g] for g, name in enumerate(p.group_names)}
 
@@ -97,12 +86,12 @@ def wrist_power(s: SimState, ref: dict, p: RewardParams) -> torch.Tensor:
 
 def object_pos(s: SimState, ref: dict, p: RewardParams) -> torch.Tensor:
     """``5 exp(-80 d)`` per object."""
-    return exp_term(*p.terms["object_pos"], (s.obj_pos - ref["obj_pos"]).norm(dim=-1)).sum(-1)
+    return exp_term(*p.terms["object_pos"], object_distances(s, ref)).sum(-1)
 
 
 def object_rot(s: SimState, ref: dict, p: RewardParams) -> torch.Tensor:
     """``1 exp(-3 angle)`` per object."""
-    return exp_term(*p.terms["object_rot"], quat_angle(s.obj_quat, ref["obj_quat"])).sum(-1)
+    return exp_term(*p.terms["object_rot"], object_angles(s, ref)).sum(-1)
 
 
 def object_vel(s: SimState, ref: dict, p: RewardParams) -> torch.Tensor:
@@ -123,7 +112,7 @@ def contact_weights(tip_dist: torch.Tensor) -> torch.Tensor:
 def contact(s: SimState, ref: dict, p: RewardParams) -> torch.Tensor:
     """``1 exp(-1 / (sum_i |f_i| w_i + 1e-5))`` per hand (forces in N)."""
     weight, decay = p.terms["contact"]
-    total = (s.contact_force.norm(dim=-1) * contact_weights(ref["tip_dist"])).sum(-1)  # (N, H)
+    total = (contact_magnitudes(s) * contact_weights(ref["tip_dist"])).sum(-1)  # (N, H)
     return (weight * torch.exp(-decay / (total + 1e-5))).sum(-1)
 
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import torch
@@ -39,6 +39,8 @@ class SimState:
     obj_ang_vel: torch.Tensor | None = None  # (N, K, 3)
     obj_com: torch.Tensor | None = None  # (N, K, 3) centre of mass (world)
     obj_mass: torch.Tensor | None = None  # (K,)
+    #: values derived from this state that several terms share (see :mod:`maniptrans.envs.errors`)
+    derived: dict = field(default_factory=dict, repr=False, compare=False)
 
     def rows(self, ids: torch.Tensor) -> SimState:
         """The state of environments ``ids`` only."""
@@ -46,6 +48,7 @@ class SimState:
             **{
                 f.name: (v if v is None or f.name == "obj_mass" else v[ids])
                 for f in dataclasses.fields(self)
+                if f.name != "derived"
                 for v in [getattr(self, f.name)]
             }
         )
@@ -54,8 +57,9 @@ class SimState:
         """Write ``other`` (the state of environments ``ids``) into this state in place."""
         for f in dataclasses.fields(self):
             mine = getattr(self, f.name)
-            if mine is not None and f.name != "obj_mass":
+            if mine is not None and f.name not in ("obj_mass", "derived"):
                 mine[ids] = getattr(other, f.name)
+        self.derived.clear()
 
 
 class StateReader:

@@ -7,9 +7,8 @@ from dataclasses import dataclass
 
 import torch
 
-from maniptrans.envs.rewards import group_errors
+from maniptrans.envs.errors import group_errors, object_angles, object_distances
 from maniptrans.envs.state import SimState
-from maniptrans.geometry import quat_angle
 
 
 @dataclass
@@ -33,7 +32,7 @@ class TerminationParams:
 
 def hand_failure(s: SimState, ref: dict, p: TerminationParams) -> torch.Tensor:
     """Any finger-group mean distance above ``threshold * s / 0.7`` (groups without robot points ignored)."""
-    err = group_errors(s, ref, p.reward)  # (N, H, G)
+    err = group_errors(s, ref, p.reward.group_mask)  # (N, H, G)
     limit = p.group_threshold * p.scale / 0.7
     active = p.reward.group_mask.sum(-1) > 0
     return ((err > limit) & active).any(-1).any(-1)
@@ -42,8 +41,8 @@ def hand_failure(s: SimState, ref: dict, p: TerminationParams) -> torch.Tensor:
 def object_failure(s: SimState, ref: dict, p: TerminationParams) -> torch.Tensor:
     """Object position error above ``0.02 s^3/0.343`` m or rotation error above ``30 deg s^3/0.343``."""
     k = p.scale**3 / 0.343
-    pos = (s.obj_pos - ref["obj_pos"]).norm(dim=-1) > p.cfg.object_pos * k
-    rot = quat_angle(s.obj_quat, ref["obj_quat"]) > math.radians(p.cfg.object_rot_deg) * k
+    pos = object_distances(s, ref) > p.cfg.object_pos * k
+    rot = object_angles(s, ref) > math.radians(p.cfg.object_rot_deg) * k
     return (pos | rot).any(-1)
 
 

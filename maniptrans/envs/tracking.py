@@ -24,13 +24,14 @@ from maniptrans.data.objects import BPSEncoder, RigidObject, object_mesh
 from maniptrans.data.schema import Sequence
 from maniptrans.embodiments import Embodiment
 from maniptrans.envs.curriculum import Curriculum
+from maniptrans.envs.errors import contact_magnitudes, object_angles, object_distances, point_distances, tip_distances
 from maniptrans.envs.observations import ObsContext
 from maniptrans.envs.reference import HandInit, ReferenceBank
 from maniptrans.envs.rewards import RewardParams, fingers
 from maniptrans.envs.state import SimState, StateReader
 from maniptrans.envs.tasks import TASKS, Task
 from maniptrans.envs.terminations import TerminationParams
-from maniptrans.geometry import quat_angle, quat_apply, quat_conj, quat_mul, rotvec_to_quat
+from maniptrans.geometry import quat_apply, quat_conj, quat_mul, rotvec_to_quat
 from maniptrans.sim import backend_class
 from maniptrans.sim.scene import build_scene
 
@@ -199,7 +200,7 @@ class TrackingEnv(EnvBase):
             low=-high.expand(N, -1), high=high.expand(N, -1), shape=(N, self.action_dim), dtype=torch.float32
         )
         obs_specs = {k: Unbounded(shape=(N, v.shape[-1]), dtype=torch.float32) for k, v in obs.items()}
-        term_names = list(self.task.rewards) + list(self.reward_params.group_names)
+        term_names = self.reward_term_names
         self.observation_spec = Composite(
             observation=Composite(obs_specs, shape=(N,)),
             reward_terms=Composite({k: Unbounded(shape=(N, 1), dtype=torch.float32) for k in term_names}, shape=(N,)),
@@ -251,10 +252,14 @@ class TrackingEnv(EnvBase):
         return self.reference(self.t)
 
     # ------------------------------------------------------------------ reset
-    def _reset_envs(self, ids: torch.Tensor) -> None:
-        """Reference state initialisation of envs ``ids``: a random sequence and start frame (training)."""
+    def _reset_envs(self, ids: torch.Tensor) -> SimState | None:
+        """Reference state initialisation of envs ``ids``: a random sequence and start frame (training).
+
+        Returns:
+            The state of the reset envs (rows ``ids``), or None when there are none.
+        """
         if len(ids) == 0:
-            return
+            return None
         g, K = self.generator, len(ids)
         if self.cfg.training:
             self.seq[ids] = torch.randint(self.bank.num_sequences, (K,), generator=g)
@@ -310,6 +315,7 @@ class TrackingEnv(EnvBase):
         else:
             self.state.set_rows(ids, new)
             self.prev_points[ids] = new.points
+        return new
 
     def _write_ctrl(self, ids: torch.Tensor | None = None) -> None:
         r = self.reader
@@ -327,14 +333,13 @@ class TrackingEnv(EnvBase):
         else:
             mask = torch.ones(self.cfg.num_envs, dtype=torch.bool)
         ids = (mask | self.needs_reset).nonzero().flatten()
-        self._reset_envs(ids)
+        new = self._reset_envs(ids)
         if self._last is None or len(ids) == self.cfg.num_envs:
-            out = self._output(obs=self._observations())
-        else:  # the other envs keep the outputs of their last step
-            out = self._last.clone()
-            if len(ids):
-                out[ids] = self._output(self._observations(ids), ids=ids)
-        self._last = out.clone()  # our own copy: TorchRL may write into what we return
+            self._last = self._output(obs=self._observations())
+        elif len(ids):  # the other envs keep the outputs of their last step
+            obs = self._observations(ids, new)
+            self._last[ids] = self._output(obs, ids=ids, state=new)
+        out = self._last.clone()  # TorchRL may write into what we return: _last stays our own
         false = torch.zeros(self.cfg.num_envs, 1, dtype=torch.bool)
         out.update({"done": false, "terminated": false.clone(), "truncated": false.clone()})
         return out
@@ -382,24 +387,25 @@ class TrackingEnv(EnvBase):
         self.prev_points = s.points.clone()
         self.state = s
         ref = self._current_reference()
-        terms = self._rewards(s, ref)
-        reward = torch.stack(list(terms.values())).sum(0)
+        terms = self._rewards(s, ref)  # (N, T)
         fails = self._terminations(s, ref)
         failed = torch.zeros(self.cfg.num_envs, dtype=torch.bool)
         for f in fails.values():
             failed |= f
         failed &= self.steps >= (self.cfg.check_after if self.cfg.check_after is not None else self.task.check_after)
         terminated = failed | diverged
-        truncated = (self.t >= self.bank.length[self.seq] - 1) & ~terminated
-        success = truncated | ((self.t >= self.bank.length[self.seq] - 1 - self.cfg.success_margin) & ~terminated)
-        if diverged.any():
+        last = self.bank.length[self.seq] - 1
+        truncated = (self.t >= last) & ~terminated
+        success = truncated | ((self.t >= last - self.cfg.success_margin) & ~terminated)
+        any_diverged = bool(diverged.any())
+        if any_diverged:
             self.diverged_total += int(diverged.sum())
-            reward = torch.where(diverged, torch.zeros_like(reward), reward)
-            terms = {k: torch.where(diverged, torch.zeros_like(v), v) for k, v in terms.items()}
+            terms = torch.where(diverged[:, None], torch.zeros_like(terms), terms)
+        reward = terms.sum(-1)
         done = terminated | truncated
         self.needs_reset |= done
         obs = self._observations()
-        if diverged.any():  # the state of a diverged env is garbage until its reset: keep it out of the batch
+        if any_diverged:  # the state of a diverged env is garbage until its reset: keep it out of the batch
             obs = {k: torch.where(diverged[:, None], torch.zeros_like(v), v) for k, v in obs.items()}
         out = self._output(obs, terms, success, diverged, fails, ref)
         self._last = out.clone()
@@ -413,65 +419,83 @@ class TrackingEnv(EnvBase):
         )
         return out
 
-    def _rewards(self, s: SimState, ref: dict) -> dict[str, torch.Tensor]:
+    @property
+    def reward_term_names(self) -> list[str]:
+        """Names of the reward terms, in the order of the columns of the step's terms."""
+        return list(self.task.rewards) + list(self.reward_params.group_names)
+
+    def _rewards(self, s: SimState, ref: dict) -> torch.Tensor:
+        """``(N, T)`` every reward term (NaN -> 0), columns in :attr:`reward_term_names` order."""
         p = self.reward_params
-        terms = {name: fn(s, ref, p) for name, fn in self.task.rewards.items()}
-        terms.update(fingers(s, ref, p))
-        return {k: torch.nan_to_num(v, nan=0.0) for k, v in terms.items()}
+        terms = [fn(s, ref, p) for fn in self.task.rewards.values()] + list(fingers(s, ref, p).values())
+        return torch.nan_to_num(torch.stack(terms, -1), nan=0.0)
 
     def _terminations(self, s: SimState, ref: dict) -> dict[str, torch.Tensor]:
-        touching = s.contact_force.norm(dim=-1) > 1e-6
+        touching = contact_magnitudes(s) > 1e-6
         self.no_contact = torch.where(touching, torch.zeros_like(self.no_contact), self.no_contact + 1)
         p = TerminationParams(
             self.curriculum.scale, self.group_threshold, self.reward_params, self.cfg.terminations, self.no_contact
         )
         return {name: fn(s, ref, p) for name, fn in self.task.terminations.items()}
 
-    def _observations(self, ids: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
-        """Observation groups of every env, or of envs ``ids`` only."""
+    def _observations(self, ids: torch.Tensor | None = None, state: SimState | None = None) -> dict[str, torch.Tensor]:
+        """Observation groups of every env, or of envs ``ids`` only (whose state is ``state`` when given)."""
         if ids is None:
             state, ref, ctx = self.state, self._next_reference(), self.obs_ctx
         else:
-            state, ref = self.state.rows(ids), self._next_reference(ids)
+            state, ref = state if state is not None else self.state.rows(ids), self._next_reference(ids)
             ctx = dataclasses.replace(self.obs_ctx, gravity=self.obs_ctx.gravity[ids])
         return {k: torch.nan_to_num(fn(state, ref, ctx)).float() for k, fn in self.task.observations.items()}
 
     def _output(
-        self, obs, terms=None, success=None, diverged=None, fails=None, ref=None, ids: torch.Tensor | None = None
+        self,
+        obs,
+        terms=None,
+        success=None,
+        diverged=None,
+        fails=None,
+        ref=None,
+        ids: torch.Tensor | None = None,
+        state: SimState | None = None,
     ) -> TensorDict:
-        """The non-MDP outputs (observations, reward terms, info) of every env, or of envs ``ids`` only."""
+        """The non-MDP outputs (observations, reward terms ``(N, T)``, info) of every env, or of envs ``ids`` only
+        (whose state is ``state`` when given)."""
         rows = slice(None) if ids is None else ids
         N = self.cfg.num_envs if ids is None else len(ids)
-        state = self.state if ids is None else self.state.rows(ids)
+        if state is None:
+            state = self.state if ids is None else self.state.rows(ids)
         t, seq = self.t[rows], self.seq[rows]
         zeros = torch.zeros(N, 1, dtype=torch.bool)
-        term_names = list(self.task.rewards) + list(self.reward_params.group_names)
-        terms = terms or {k: torch.zeros(N) for k in term_names}
+        names = self.reward_term_names
+        terms = torch.zeros(N, len(names)) if terms is None else terms.float()
         ref = ref if ref is not None else self.reference(t, seq)  # tracking errors (m) at the current frame
-        joint_err = (state.points - ref["points"]).norm(dim=-1).mean((-1, -2))
-        tip_err = (state.tips - ref["tips"]).norm(dim=-1).mean((-1, -2))
+        joint_err = point_distances(state, ref).mean((-1, -2))
+        tip_err = tip_distances(state, ref).mean((-1, -2))
         if self.num_objects:  # m and rad, mean over objects
-            obj_pos_err = (state.obj_pos - ref["obj_pos"]).norm(dim=-1).mean(-1)
-            obj_rot_err = quat_angle(state.obj_quat, ref["obj_quat"]).mean(-1)
+            obj_pos_err, obj_rot_err = object_distances(state, ref).mean(-1), object_angles(state, ref).mean(-1)
         else:
             obj_pos_err = obj_rot_err = torch.zeros(N, dtype=torch.float64)
+        counters = torch.stack([t, self.steps[rows], seq], -1)  # a copy: the env's counters change in place
+        errors = torch.stack(
+            [torch.nan_to_num(joint_err, nan=1.0), torch.nan_to_num(tip_err, nan=1.0), obj_pos_err, obj_rot_err], -1
+        ).float()
         info = {
             "success": zeros if success is None else success[:, None],
             "diverged": zeros if diverged is None else diverged[:, None],
-            "frame": t[:, None].clone(),
-            "episode_steps": self.steps[rows][:, None].clone(),
-            "sequence": seq[:, None].clone(),
-            "joint_error": torch.nan_to_num(joint_err, nan=1.0).float()[:, None],
-            "tip_error": torch.nan_to_num(tip_err, nan=1.0).float()[:, None],
-            "object_pos_error": obj_pos_err.float()[:, None],
-            "object_rot_error": obj_rot_err.float()[:, None],
+            "frame": counters[:, 0:1],
+            "episode_steps": counters[:, 1:2],
+            "sequence": counters[:, 2:3],
+            "joint_error": errors[:, 0:1],
+            "tip_error": errors[:, 1:2],
+            "object_pos_error": errors[:, 2:3],
+            "object_rot_error": errors[:, 3:4],
         }
         for k in self.task.terminations:
             info[f"fail_{k}"] = zeros if fails is None else fails[k][:, None]
         return TensorDict(
             {
                 "observation": TensorDict(obs, batch_size=[N]),
-                "reward_terms": TensorDict({k: v.float()[:, None] for k, v in terms.items()}, batch_size=[N]),
+                "reward_terms": TensorDict({k: terms[:, i : i + 1] for i, k in enumerate(names)}, batch_size=[N]),
                 "info": TensorDict(info, batch_size=[N]),
             },
             batch_size=[N],
