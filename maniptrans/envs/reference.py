@@ -9,6 +9,7 @@ import torch
 
 from maniptrans.data.schema import Sequence
 from maniptrans.embodiments import Hand
+from maniptrans.envs.state import TERM_DTYPE
 
 
 @dataclass
@@ -138,7 +139,7 @@ class ReferenceBank:
         self._table = None
 
     def _build_table(self) -> None:
-        """Pack every tracked field into one ``(S T, D)`` float32 table: a lookup is then one gather."""
+        """Pack every tracked field into one ``(S T, D)`` table of ``TERM_DTYPE``: a lookup is then one gather."""
         S, T = self.wrist_pos.shape[:2]
         fields = TRACKED_FIELDS + (OBJECT_FIELDS if self.obj_pos is not None else ())
         parts, col = [], 0
@@ -146,18 +147,18 @@ class ReferenceBank:
             x = getattr(self, _TABLE_SOURCE.get(name, name))
             shape = tuple(x.shape[2:])
             width = math.prod(shape)
-            parts.append(x.reshape(S, T, width).float())
+            parts.append(x.reshape(S, T, width).to(TERM_DTYPE))
             self._layout[name] = (col, col + width, shape)
             col += width
         self._table = torch.cat(parts, -1).reshape(S * T, col)
 
     def lookup(self, seq: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
-        """``(N, D)`` float64 packed reference rows at frames ``t`` ``(N,)`` of sequences ``seq`` ``(N,)`` (clamped
-        to each length); :meth:`unpack` names them."""
+        """``(N, D)`` packed reference rows (``TERM_DTYPE``) at frames ``t`` ``(N,)`` of sequences ``seq`` ``(N,)``
+        (clamped to each length); :meth:`unpack` names them."""
         if self._table is None:
             self._build_table()
         t = torch.minimum(t, self.length[seq] - 1)
-        return self._table.index_select(0, seq * self.wrist_pos.shape[1] + t).double()
+        return self._table.index_select(0, seq * self.wrist_pos.shape[1] + t)
 
     def unpack(self, rows: torch.Tensor) -> dict[str, torch.Tensor]:
         """Views ``{field: (N, ...)}`` of packed rows ``(N, D)`` from :meth:`lookup`."""
@@ -170,7 +171,8 @@ class ReferenceBank:
         return len(self.names)
 
     def frame(self, seq: torch.Tensor, t: torch.Tensor, extra: tuple[str, ...] = ()) -> dict[str, torch.Tensor]:
-        """Reference values (float64) at frames ``t`` ``(N,)`` of sequences ``seq`` ``(N,)`` (clamped to each length).
+        """Reference values (``TERM_DTYPE``) at frames ``t`` ``(N,)`` of sequences ``seq`` ``(N,)`` (clamped to each
+        length).
 
         Args:
             seq: ``(N,)`` sequence indices.
@@ -182,7 +184,7 @@ class ReferenceBank:
         """
         out = self.unpack(self.lookup(seq, t))
         tc = torch.minimum(t, self.length[seq] - 1)
-        out.update({k: getattr(self, k)[seq, tc].double() for k in extra})
+        out.update({k: getattr(self, k)[seq, tc].to(TERM_DTYPE) for k in extra})
         return out
 
 

@@ -12,6 +12,10 @@ from maniptrans.config import SimConfig
 from maniptrans.sim.backend import SimBackend
 from maniptrans.sim.scene import Scene
 
+#: dtype of the state, references and terms: the tensors are small, their ops memory- and dispatch-bound, so
+#: float32 halves their traffic (MuJoCo's float64 state is converted in the gather; the GPU backend is float32)
+TERM_DTYPE = torch.float32
+
 
 @dataclass
 class SimState:
@@ -107,12 +111,12 @@ class StateReader:
         self.contact_sensors = torch.tensor(np.stack([h.contact_sensors for h in hands]))  # (H, 5, K)
         self.contact_cols = (self.contact_sensors[..., None] + torch.arange(1, 4)).flatten()  # (H 5 K 3,) forces
         gear = torch.as_tensor(m.actuator_gear)[self.wrist_act]  # (H, 6, 6): each motor's wrench direction
-        self.force_gear = gear[:, :3, :3].diagonal(dim1=-2, dim2=-1).double()  # (H, 3) N per unit command
-        self.torque_gear = gear[:, 3:, 3:6].diagonal(dim1=-2, dim2=-1).double()  # (H, 3) N m per unit command
+        self.force_gear = gear[:, :3, :3].diagonal(dim1=-2, dim2=-1).to(TERM_DTYPE)  # (H, 3) N per unit command
+        self.torque_gear = gear[:, 3:, 3:6].diagonal(dim1=-2, dim2=-1).to(TERM_DTYPE)  # (H, 3) N m per unit cmd
         self.obj_qpos = torch.tensor([list(range(o.qpos.start, o.qpos.stop)) for o in objs]).reshape(K, 7)
         self.obj_dof = torch.tensor([list(range(o.dof.start, o.dof.stop)) for o in objs]).reshape(K, 6)
         self.obj_body = torch.tensor([o.body for o in objs], dtype=torch.long)
-        self.obj_mass = torch.tensor([float(m.body_subtreemass[o.body]) for o in objs])
+        self.obj_mass = torch.tensor([float(m.body_subtreemass[o.body]) for o in objs], dtype=TERM_DTYPE)
         self.dt_control = sim.timestep * sim.substeps
 
     def read(self, b: SimBackend, prev_points: torch.Tensor | None, ids: torch.Tensor | None = None) -> SimState:
@@ -127,7 +131,7 @@ class StateReader:
 
         def gather(x: torch.Tensor, cols: torch.Tensor) -> torch.Tensor:
             x = x if ids is None else x.index_select(0, ids)
-            return x.index_select(1, cols).double()  # float32 on the GPU backend
+            return x.index_select(1, cols).to(TERM_DTYPE)
 
         H, n, P, K = len(self.sides), self.n_joints, self.num_points, len(self.obj_body)
         qpos, qvel = gather(b.qpos, self.qpos_cols), gather(b.qvel, self.qvel_cols)

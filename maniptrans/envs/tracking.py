@@ -28,7 +28,7 @@ from maniptrans.envs.errors import contact_magnitudes, object_angles, object_dis
 from maniptrans.envs.observations import ObsContext
 from maniptrans.envs.reference import HandInit, ReferenceBank
 from maniptrans.envs.rewards import RewardParams, fingers
-from maniptrans.envs.state import SimState, StateReader
+from maniptrans.envs.state import TERM_DTYPE, SimState, StateReader
 from maniptrans.envs.tasks import TASKS, Task
 from maniptrans.envs.terminations import TerminationParams
 from maniptrans.geometry import quat_apply, quat_conj, quat_mul, rotvec_to_quat
@@ -120,25 +120,25 @@ class TrackingEnv(EnvBase):
         names = [g for g in GROUP_ORDER if g in groups] + [g for g in groups if g not in GROUP_ORDER]
         mask = torch.stack(
             [
-                torch.tensor(
-                    [KEYPOINT_NAMES[k] in groups[g].keypoints for k in kp_of_point.tolist()], dtype=torch.float64
-                )
+                torch.tensor([KEYPOINT_NAMES[k] in groups[g].keypoints for k in kp_of_point.tolist()], dtype=TERM_DTYPE)
                 for g in names
             ]
         )
         has = mask.sum(-1) > 0
-        weight = torch.tensor([groups[g].weight for g in names], dtype=torch.float64) * has
-        decay = torch.tensor([groups[g].decay for g in names], dtype=torch.float64)
+        weight = torch.tensor([groups[g].weight for g in names], dtype=TERM_DTYPE) * has
+        decay = torch.tensor([groups[g].decay for g in names], dtype=TERM_DTYPE)
         r = self.cfg.rewards
         terms = {f.name: tuple(getattr(r, f.name)) for f in dataclasses.fields(RewardConfig)}
         self.reward_params = RewardParams(terms, mask, weight, decay, names)
-        self.group_threshold = torch.tensor([groups[g].threshold for g in names], dtype=torch.float64)
+        self.group_threshold = torch.tensor([groups[g].threshold for g in names], dtype=TERM_DTYPE)
         bps = None
         if objs:
             enc = BPSEncoder(objects_cfg.bps_points, objects_cfg.bps_radius, objects_cfg.surface_samples)
-            bps = torch.stack([enc.encode(o.mesh) for o in objs]).double()
+            bps = torch.stack([enc.encode(o.mesh) for o in objs]).to(TERM_DTYPE)
         self.obs_ctx = ObsContext(
-            bps=bps, gravity=torch.full((self.cfg.num_envs,), 9.81, dtype=torch.float64), joint_limits=self.limits
+            bps=bps,
+            gravity=torch.full((self.cfg.num_envs,), 9.81, dtype=TERM_DTYPE),
+            joint_limits=self.limits.to(TERM_DTYPE),
         )
         self.alpha = self.cfg.action_alpha
         self.action_dim = H * (6 + self.n_joints)
@@ -229,7 +229,7 @@ class TrackingEnv(EnvBase):
 
     # ------------------------------------------------------------------ reference
     def reference(self, t: torch.Tensor, seq: torch.Tensor | None = None, extra=()) -> dict[str, torch.Tensor]:
-        """Reference values (float64) at frames ``t`` ``(N,)`` of sequences ``seq`` (default: each env's); see
+        """Reference values (``TERM_DTYPE``) at frames ``t`` ``(N,)`` of sequences ``seq`` (default: each env's); see
         :meth:`ReferenceBank.frame`."""
         return self.bank.frame(self.seq if seq is None else seq, t, extra)
 
@@ -371,7 +371,7 @@ class TrackingEnv(EnvBase):
         gravity, friction = scales
         g = torch.tensor([0.0, 0.0, -9.81 * gravity], dtype=torch.float64).expand(self.cfg.num_envs, 3)
         self.backend.set_gravity(g)
-        self.obs_ctx.gravity = torch.full((self.cfg.num_envs,), 9.81 * gravity, dtype=torch.float64)
+        self.obs_ctx.gravity = torch.full((self.cfg.num_envs,), 9.81 * gravity, dtype=TERM_DTYPE)
         if len(self.object_geoms):
             f = (self.object_friction * friction).expand(self.cfg.num_envs, -1)
             self.backend.set_geom_friction(self.object_geoms, f)
@@ -474,7 +474,7 @@ class TrackingEnv(EnvBase):
         if self.num_objects:  # m and rad, mean over objects
             obj_pos_err, obj_rot_err = object_distances(state, ref).mean(-1), object_angles(state, ref).mean(-1)
         else:
-            obj_pos_err = obj_rot_err = torch.zeros(N, dtype=torch.float64)
+            obj_pos_err = obj_rot_err = torch.zeros(N, dtype=TERM_DTYPE)
         counters = torch.stack([t, self.steps[rows], seq], -1)  # a copy: the env's counters change in place
         errors = torch.stack(
             [torch.nan_to_num(joint_err, nan=1.0), torch.nan_to_num(tip_err, nan=1.0), obj_pos_err, obj_rot_err], -1

@@ -39,8 +39,8 @@ def test_points_and_tips_match_the_body_poses(moving_env):
     s = env.reader.read(env.backend, None)
     points = body_points(env, lambda h: h.keypoint_points[1], lambda h: h.keypoint_points[2])
     tips = body_points(env, lambda h: h.fingertip_points[0], lambda h: h.fingertip_points[1])
-    torch.testing.assert_close(s.points, points, atol=1e-9, rtol=0)
-    torch.testing.assert_close(s.tips, tips, atol=1e-9, rtol=0)
+    torch.testing.assert_close(s.points, points.to(s.points), atol=1e-6, rtol=0)  # float32: sub-micrometre
+    torch.testing.assert_close(s.tips, tips.to(s.tips), atol=1e-6, rtol=0)
 
 
 def test_velocities_and_joints_match_the_generalized_state(moving_env):
@@ -48,14 +48,18 @@ def test_velocities_and_joints_match_the_generalized_state(moving_env):
     s = r.read(b, None)
     root_q, root_v = b.qpos[:, r.qpos_root], b.qvel[:, r.dof_root]
     assert s.root_ang_vel.abs().max() > 1e-3  # the hands do turn
-    torch.testing.assert_close(s.root_ang_vel, quat_apply(root_q[..., 3:], root_v[..., 3:]), atol=1e-9, rtol=0)
-    torch.testing.assert_close(s.root_lin_vel, root_v[..., :3])
-    torch.testing.assert_close(s.root_quat, root_q[..., 3:])
-    torch.testing.assert_close(s.q, b.qpos[:, r.qpos_joints])
+
+    def close(got, want):
+        torch.testing.assert_close(got, want.to(got), atol=1e-5, rtol=1e-6)
+
+    close(s.root_ang_vel, quat_apply(root_q[..., 3:], root_v[..., 3:]))
+    close(s.root_lin_vel, root_v[..., :3])
+    close(s.root_quat, root_q[..., 3:])
+    close(s.q, b.qpos[:, r.qpos_joints])
     obj_q, obj_v = b.qpos[:, r.obj_qpos], b.qvel[:, r.obj_dof]
-    torch.testing.assert_close(s.obj_pos, obj_q[..., :3])
-    torch.testing.assert_close(s.obj_ang_vel, quat_apply(obj_q[..., 3:], obj_v[..., 3:]), atol=1e-9, rtol=0)
-    torch.testing.assert_close(s.joint_torque, b.actuator_force[:, r.joint_act])
+    close(s.obj_pos, obj_q[..., :3])
+    close(s.obj_ang_vel, quat_apply(obj_q[..., 3:], obj_v[..., 3:]))
+    close(s.joint_torque, b.actuator_force[:, r.joint_act])
 
 
 def test_reading_some_envs_gives_their_rows(moving_env):
