@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 
 import torch
@@ -70,24 +71,41 @@ def axis_rotations_matrix(rotations: list[tuple[str, float]], dtype=torch.float6
     return R
 
 
+# the Hamilton product as a bilinear map: (a b)_k = sum_ij a_i b_j H[i, j, k], from
+#   w = aw bw - ax bx - ay by - az bz,  x = aw bx + ax bw + ay bz - az by,
+#   y = aw by - ax bz + ay bw + az bx,  z = aw bz + ax by - ay bx + az bw
+_HAMILTON_TERMS = (
+    ((0, 0, 1), (1, 1, -1), (2, 2, -1), (3, 3, -1)),
+    ((0, 1, 1), (1, 0, 1), (2, 3, 1), (3, 2, -1)),
+    ((0, 2, 1), (1, 3, -1), (2, 0, 1), (3, 1, 1)),
+    ((0, 3, 1), (1, 2, 1), (2, 1, -1), (3, 0, 1)),
+)
+
+
+@functools.cache
+def _hamilton(dtype: torch.dtype, device: torch.device) -> torch.Tensor:
+    H = torch.zeros(4, 4, 4, dtype=dtype)
+    for k, terms in enumerate(_HAMILTON_TERMS):
+        for i, j, sign in terms:
+            H[i, j, k] = sign
+    return H.reshape(16, 4).to(device)
+
+
+@functools.cache
+def _conj_sign(dtype: torch.dtype, device: torch.device) -> torch.Tensor:
+    return torch.tensor([1.0, -1.0, -1.0, -1.0], dtype=dtype, device=device)
+
+
 def quat_mul(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
-    """Hamilton product ``a * b`` of quaternions ``(..., 4)`` (wxyz)."""
-    aw, ax, ay, az = a.unbind(-1)
-    bw, bx, by, bz = b.unbind(-1)
-    return torch.stack(
-        [
-            aw * bw - ax * bx - ay * by - az * bz,
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-        ],
-        dim=-1,
-    )
+    """Hamilton product ``a * b`` of quaternions ``(..., 4)`` (wxyz, broadcasting), as one outer product and
+    one matrix product (three ops: this runs in every environment step)."""
+    outer = (a[..., :, None] * b[..., None, :]).flatten(-2)  # (..., 16): a_i b_j
+    return outer @ _hamilton(outer.dtype, outer.device)
 
 
 def quat_conj(q: torch.Tensor) -> torch.Tensor:
     """Conjugate (the inverse of a unit quaternion), ``(..., 4)`` wxyz."""
-    return q * torch.tensor([1.0, -1.0, -1.0, -1.0], dtype=q.dtype, device=q.device)
+    return q * _conj_sign(q.dtype, q.device)
 
 
 def quat_apply(q: torch.Tensor, v: torch.Tensor) -> torch.Tensor:

@@ -34,8 +34,11 @@ def aligned_init(hand: Hand, seq: Sequence, side: str) -> HandInit:
     return HandInit(pos, quat, hand.default_pose().expand(seq.num_frames, -1).clone())
 
 
-#: per-frame fields the tracking terms read (``q``: the retargeted joint angles; ``root_*``: the robot-root targets)
-TRACKED_FIELDS = (
+#: per-frame fields of the packed table: what the tracking terms read (``root_*``: the robot-root targets) and what a
+#: reset starts from (``init_root_*`` and ``q``: the retargeted robot state)
+FRAME_FIELDS = (
+    "init_root_pos",
+    "init_root_quat",
     "root_pos",
     "root_quat",
     "wrist_lin_vel",
@@ -141,7 +144,7 @@ class ReferenceBank:
     def _build_table(self) -> None:
         """Pack every tracked field into one ``(S T, D)`` table of ``TERM_DTYPE``: a lookup is then one gather."""
         S, T = self.wrist_pos.shape[:2]
-        fields = TRACKED_FIELDS + (OBJECT_FIELDS if self.obj_pos is not None else ())
+        fields = FRAME_FIELDS + (OBJECT_FIELDS if self.obj_pos is not None else ())
         parts, col = [], 0
         for name in fields:
             x = getattr(self, _TABLE_SOURCE.get(name, name))
@@ -180,7 +183,7 @@ class ReferenceBank:
             extra: other per-frame fields to gather too, e.g. ``("joints", "wrist_pos")``.
 
         Returns:
-            ``{field: (N, ...)}``: :data:`TRACKED_FIELDS` (and :data:`OBJECT_FIELDS` with objects), plus ``extra``.
+            ``{field: (N, ...)}``: :data:`FRAME_FIELDS` (and :data:`OBJECT_FIELDS` with objects), plus ``extra``.
         """
         out = self.unpack(self.lookup(seq, t))
         tc = torch.minimum(t, self.length[seq] - 1)

@@ -115,6 +115,8 @@ class TrackingEnv(EnvBase):
         hand = hands[self.sides[0]]
         self.n_joints = hand.num_joints
         self.limits = torch.stack([hands[s].joint_limits for s in self.sides]).double()  # (H, n, 2)
+        self._joint_mid = self.limits.mean(-1)  # (H, n)
+        self._joint_half_range = (self.limits[..., 1] - self.limits[..., 0]) / 2
         groups = self.embodiment.cfg.reward_groups
         kp_of_point = hand.keypoint_points[0]
         names = [g for g in GROUP_ORDER if g in groups] + [g for g in groups if g not in GROUP_ORDER]
@@ -183,7 +185,8 @@ class TrackingEnv(EnvBase):
         self.diverged_total = 0
         self.generator = torch.Generator().manual_seed(self.cfg.seed)
         self.state: SimState | None = None
-        self._last: TensorDict | None = None  # the last outputs (observations, reward terms, info)
+        # (N,) outputs into which a partial reset writes the rows of its envs: TorchRL takes only those rows
+        self._reset_buffer: TensorDict | None = None
         self._next_rows: torch.Tensor | None = None  # (N, D) packed reference at each env's next frame
         self._next_key = torch.zeros(N, dtype=torch.long)  # its (sequence, frame), as seq * stride + frame
         self._key_stride = int(self.bank.length.max()) + 2
@@ -273,9 +276,9 @@ class TrackingEnv(EnvBase):
         m = self.scene.model
         qpos = torch.as_tensor(m.qpos0).expand(K, -1).clone()
         qvel = torch.zeros(K, m.nv, dtype=torch.float64)
-        root_pos = self.bank.init_root_pos[s, t].double()
-        root_quat = self.bank.init_root_quat[s, t].double()
-        q = self.bank.init_q[s, t].double()
+        start = self.bank.unpack(self.bank.lookup(s, t))  # the reference frame the episodes start at
+        root_pos, root_quat = start["init_root_pos"].double(), start["init_root_quat"].double()
+        q = start["q"].double()
         if self.cfg.training and self.task.init_noise:
             root_pos = root_pos + self.cfg.init_noise_pos * torch.randn(
                 root_pos.shape, generator=g, dtype=root_pos.dtype
@@ -292,13 +295,12 @@ class TrackingEnv(EnvBase):
         r = self.reader
         qpos[:, r.qpos_root] = torch.cat([root_pos, root_quat], -1)
         qpos[:, r.qpos_joints] = q
-        lin = self.bank.wrist_lin_vel[s, t].double()
-        ang = self.bank.wrist_ang_vel[s, t].double()
+        lin, ang = start["wrist_lin_vel"].double(), start["wrist_ang_vel"].double()
         qvel[:, r.dof_root] = torch.cat([lin, quat_apply(quat_conj(root_quat), ang)], -1)
         if self.num_objects:
-            opos, oquat = self.bank.obj_pos[s, t].double(), self.bank.obj_quat[s, t].double()
+            opos, oquat = start["obj_pos"].double(), start["obj_quat"].double()
             qpos[:, r.obj_qpos] = torch.cat([opos, oquat], -1)
-            olin, oang = self.bank.obj_lin_vel[s, t].double(), self.bank.obj_ang_vel[s, t].double()
+            olin, oang = start["obj_lin_vel"].double(), start["obj_ang_vel"].double()
             qvel[:, r.obj_dof] = torch.cat([olin, quat_apply(quat_conj(oquat), oang)], -1)
         self.joint_target[ids] = q
         self.wrist_cmd[ids] = 0.0
@@ -308,7 +310,7 @@ class TrackingEnv(EnvBase):
         self.needs_reset[ids] = False
         # read the reset envs only; their body-point velocities start at the reference ones
         new = r.read(self.backend, None, ids)
-        new.points_vel = self.bank.points_vel[s, t].to(new.points)
+        new.points_vel = start["points_vel"].clone()
         if self.state is None or len(ids) == self.cfg.num_envs:
             self.state = new if len(ids) == self.cfg.num_envs else r.read(self.backend, None)
             self.prev_points = self.state.points.clone()
@@ -318,14 +320,15 @@ class TrackingEnv(EnvBase):
         return new
 
     def _write_ctrl(self, ids: torch.Tensor | None = None) -> None:
-        r = self.reader
-        ctrl = self.backend.ctrl
+        r, ctrl = self.reader, self.backend.ctrl
         if ids is None:
-            ctrl[:, r.joint_act] = self.joint_target
-            ctrl[:, r.wrist_act] = self.wrist_cmd
+            N = self.cfg.num_envs
+            ctrl.index_copy_(1, r.joint_act_cols, self.joint_target.view(N, -1).to(ctrl))
+            ctrl.index_copy_(1, r.wrist_act_cols, self.wrist_cmd.view(N, -1).to(ctrl))
         else:
-            ctrl[ids[:, None, None], r.joint_act] = self.joint_target[ids]
-            ctrl[ids[:, None, None], r.wrist_act] = self.wrist_cmd[ids]
+            K = len(ids)
+            ctrl[ids[:, None], r.joint_act_cols] = self.joint_target[ids].view(K, -1).to(ctrl)
+            ctrl[ids[:, None], r.wrist_act_cols] = self.wrist_cmd[ids].view(K, -1).to(ctrl)
 
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
         if tensordict is not None and "_reset" in tensordict.keys():
@@ -334,12 +337,15 @@ class TrackingEnv(EnvBase):
             mask = torch.ones(self.cfg.num_envs, dtype=torch.bool)
         ids = (mask | self.needs_reset).nonzero().flatten()
         new = self._reset_envs(ids)
-        if self._last is None or len(ids) == self.cfg.num_envs:
-            self._last = self._output(obs=self._observations())
-        elif len(ids):  # the other envs keep the outputs of their last step
-            obs = self._observations(ids, new)
-            self._last[ids] = self._output(obs, ids=ids, state=new)
-        out = self._last.clone()  # TorchRL may write into what we return: _last stays our own
+        if self._reset_buffer is None or len(ids) == self.cfg.num_envs:
+            out = self._output(obs=self._observations())
+            self._reset_buffer = out.clone()
+        else:
+            # TorchRL's EnvBase.reset keeps the other envs' values from its input (or zeros without them), so only
+            # the reset rows are written, into a buffer of ours; its other rows are stale
+            if len(ids):
+                self._reset_buffer[ids] = self._output(self._observations(ids, new), ids=ids, state=new)
+            out = self._reset_buffer
         false = torch.zeros(self.cfg.num_envs, 1, dtype=torch.bool)
         out.update({"done": false, "terminated": false.clone(), "truncated": false.clone()})
         return out
@@ -351,11 +357,9 @@ class TrackingEnv(EnvBase):
         lim = self.sim_cfg.wrist_ctrl_limit
         wrist, joints = a[..., :6].clamp(-lim, lim), a[..., 6:].clamp(-1.0, 1.0)
         lo, hi = self.limits[..., 0], self.limits[..., 1]
-        target = lo + (joints + 1.0) / 2.0 * (hi - lo)
-        self.joint_target = torch.minimum(
-            torch.maximum(self.alpha * target + (1 - self.alpha) * self.joint_target, lo), hi
-        )
-        self.wrist_cmd = self.alpha * wrist + (1 - self.alpha) * self.wrist_cmd
+        target = torch.addcmul(self._joint_mid, joints, self._joint_half_range)  # lo + (a + 1) / 2 (hi - lo)
+        self.joint_target = torch.lerp(self.joint_target, target, self.alpha).clamp_(lo, hi)  # moving average
+        self.wrist_cmd = torch.lerp(self.wrist_cmd, wrist, self.alpha)
         self._write_ctrl()
 
     def _apply_curriculum(self) -> None:
@@ -408,7 +412,6 @@ class TrackingEnv(EnvBase):
         if any_diverged:  # the state of a diverged env is garbage until its reset: keep it out of the batch
             obs = {k: torch.where(diverged[:, None], torch.zeros_like(v), v) for k, v in obs.items()}
         out = self._output(obs, terms, success, diverged, fails, ref)
-        self._last = out.clone()
         out.update(
             {
                 "reward": reward.float()[:, None],

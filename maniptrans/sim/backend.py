@@ -8,6 +8,7 @@ after a bad state) is reported by :meth:`SimBackend.step` so that the environmen
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 
 import mujoco
@@ -125,8 +126,8 @@ class SimBackend(ABC):
 
         Non-finite or huge state, or MuJoCo having reset the simulation (its time fell instead of advancing).
         """
-        bad_state = ~torch.isfinite(self.qpos).all(-1) | ~torch.isfinite(self.qvel).all(-1)
-        huge = self.qvel.abs().amax(-1) > MAX_QVEL
+        finite = self.qpos.abs().amax(-1) < math.inf  # False for NaN or inf
+        calm = self.qvel.abs().amax(-1) <= MAX_QVEL  # False for NaN, inf or huge
         dt = self.model.opt.timestep
         was_reset = self.time < time_before + (nsub - 0.5) * dt  # MuJoCo reset it mid-call (bad state)
-        return bad_state | huge | was_reset
+        return ~(finite & calm) | was_reset

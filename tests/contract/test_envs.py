@@ -81,18 +81,21 @@ def test_residual_curriculum_ramps_gravity():
 
 
 def test_partial_reset_matches_a_full_recompute():
-    """Resetting some envs recomputes their outputs only; the result equals recomputing every env."""
+    """Through TorchRL's reset: the reset envs get their recomputed outputs, the others keep their step outputs."""
     env = make_env("inspire", ("right", "left"), "residual", num_envs=6)
     td = env.reset()
     for _ in range(3):
         td["action"] = torch.rand(6, env.action_dim) * 2 - 1
         td = env.step(td)["next"]
     mask = torch.tensor([True, False, True, False, False, False])
-    reset = mask | env.needs_reset  # envs that finished are reset too (TorchRL reads the masked rows only)
-    out = env.reset(td.select("done").update({"_reset": mask[:, None]}))
+    reset = mask | env.needs_reset  # envs that finished are reset too
+    before = td.clone()
+    out = env.reset(td.clone().update({"_reset": mask[:, None]}))
     full = env._output(obs=env._observations())
-    for key in full["observation"].keys():  # TorchRL only reads the reset rows of what _reset returns
-        assert torch.allclose(out["observation", key][mask], full["observation", key][mask], atol=1e-6), key
-        assert torch.allclose(env._last["observation", key], full["observation", key], atol=1e-6), key
-    assert (env._last["info", "episode_steps"][reset] == 0).all()
-    assert (env._last["info", "frame"][~reset] == td["info", "frame"][~reset]).all()
+    for key in full["observation"].keys():
+        got, want = out["observation", key], full["observation", key]
+        assert torch.allclose(got[mask], want[mask], atol=1e-6), key
+        assert torch.equal(got[~reset], before["observation", key][~reset]), key
+    assert (out["info", "episode_steps"][mask] == 0).all()
+    assert (out["info", "frame"][~reset] == before["info", "frame"][~reset]).all()
+    assert not out["done"][mask].any()
