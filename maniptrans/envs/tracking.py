@@ -35,6 +35,8 @@ from maniptrans.geometry import quat_apply, quat_conj, quat_mul, rotvec_to_quat
 from maniptrans.sim import backend_class
 from maniptrans.sim.scene import build_scene
 
+#: the info a partial reset returns; the rest of its outputs are zero in the reset rows (see ``_output``)
+RESET_INFO_KEYS = ("frame", "sequence", "joint_error", "tip_error", "object_pos_error", "object_rot_error")
 GROUP_ORDER = ("thumb_tip", "index_tip", "middle_tip", "ring_tip", "pinky_tip", "level_1", "level_2")
 
 
@@ -339,12 +341,13 @@ class TrackingEnv(EnvBase):
         new = self._reset_envs(ids)
         if self._reset_buffer is None or len(ids) == self.cfg.num_envs:
             out = self._output(obs=self._observations())
-            self._reset_buffer = out.clone()
+            self._reset_buffer = out.select("observation", *[("info", k) for k in RESET_INFO_KEYS]).clone()
         else:
             # TorchRL's EnvBase.reset keeps the other envs' values from its input (or zeros without them), so only
             # the reset rows are written, into a buffer of ours; its other rows are stale
             if len(ids):
-                self._reset_buffer[ids] = self._output(self._observations(ids, new), ids=ids, state=new)
+                obs = self._observations(ids, new)
+                self._reset_buffer[ids] = self._output(obs, ids=ids, state=new, nonzero_only=True)
             out = self._reset_buffer
         false = torch.zeros(self.cfg.num_envs, 1, dtype=torch.bool)
         out.update({"done": false, "terminated": false.clone(), "truncated": false.clone()})
@@ -460,9 +463,14 @@ class TrackingEnv(EnvBase):
         ref=None,
         ids: torch.Tensor | None = None,
         state: SimState | None = None,
+        nonzero_only: bool = False,
     ) -> TensorDict:
         """The non-MDP outputs (observations, reward terms ``(N, T)``, info) of every env, or of envs ``ids`` only
-        (whose state is ``state`` when given)."""
+        (whose state is ``state`` when given).
+
+        With ``nonzero_only`` (a partial reset) the outputs that are zero right after a reset (reward terms, success,
+        divergence, failures, episode steps) are left out: TorchRL's reset fills keys missing from the reset's
+        output with zeros in the reset rows, and a reset is cheaper by as many entries."""
         rows = slice(None) if ids is None else ids
         N = self.cfg.num_envs if ids is None else len(ids)
         if state is None:
@@ -495,6 +503,12 @@ class TrackingEnv(EnvBase):
         }
         for k in self.task.terminations:
             info[f"fail_{k}"] = zeros if fails is None else fails[k][:, None]
+        if nonzero_only:
+            info = {k: info[k] for k in RESET_INFO_KEYS}
+            return TensorDict(
+                {"observation": TensorDict(obs, batch_size=[N]), "info": TensorDict(info, batch_size=[N])},
+                batch_size=[N],
+            )
         return TensorDict(
             {
                 "observation": TensorDict(obs, batch_size=[N]),

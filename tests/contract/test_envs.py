@@ -96,6 +96,10 @@ def test_partial_reset_matches_a_full_recompute():
         got, want = out["observation", key], full["observation", key]
         assert torch.allclose(got[mask], want[mask], atol=1e-6), key
         assert torch.equal(got[~reset], before["observation", key][~reset]), key
-    assert (out["info", "episode_steps"][mask] == 0).all()
+    assert (out["info", "episode_steps"][mask] == 0).all() and not out["info", "success"][mask].any()
+    assert (out["info", "frame"][mask] == env.t[mask, None]).all()
     assert (out["info", "frame"][~reset] == before["info", "frame"][~reset]).all()
+    for key in full["reward_terms"].keys():  # zero at a reset, the others keep theirs
+        assert (out["reward_terms", key][mask] == 0).all()
+        assert torch.equal(out["reward_terms", key][~reset], before["reward_terms", key][~reset])
     assert not out["done"][mask].any()
