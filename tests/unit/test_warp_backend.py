@@ -99,6 +99,8 @@ def test_views_dtypes_and_shapes(scene):
         "xpos": (N, m.nbody, 3),
         "xquat": (N, m.nbody, 4),
         "xipos": (N, m.nbody, 3),
+        "site_xpos": (N, m.nsite, 3),
+        "cvel": (N, m.nbody, 6),
         "actuator_force": (N, m.nu),
         "sensordata": (N, m.nsensordata),
         "time": (N,),
@@ -243,3 +245,30 @@ def test_nan_in_one_world_is_reported_diverged_and_isolated(scene):
     qpos, qvel = _initial_state(scene)
     gpu.reset(torch.tensor([1]), qpos[[1]], qvel[[1]])
     assert not gpu.step().any()  # a reset world is healthy again
+
+
+def test_tracking_env_on_warp_reads_the_same_state_as_on_cpu():
+    """The residual env on both backends, the same actions: its state read (point sites, cvel, contact sensors)
+    agrees within the backends' tolerances, and TorchRL's spec check passes on Warp."""
+    from torchrl.envs.utils import check_env_specs
+
+    from maniptrans.config import EnvConfig, SimConfig
+    from maniptrans.envs.tracking import TrackingEnv
+    from tests.sequences import fk_sequence
+
+    seq = fk_sequence(("right",), T=20, with_object=True)
+    cfg = EnvConfig(task="residual", num_envs=2, training=False)
+    envs = [
+        TrackingEnv(load_embodiment("mano"), [seq], cfg, SimConfig(), backend_cls=cls) for cls in (None, WarpBackend)
+    ]
+    assert isinstance(envs[1].backend, WarpBackend)
+    tds = [env.reset() for env in envs]
+    g = torch.Generator().manual_seed(0)
+    for _ in range(4):
+        action = (torch.rand(2, envs[0].action_dim, generator=g) * 2 - 1) * 0.3
+        tds = [env.step(td.set("action", action))["next"] for env, td in zip(envs, tds, strict=True)]
+    cpu, gpu = (env.reader.read(env.backend, None) for env in envs)
+    assert _err(cpu.points, gpu.points) < 1e-3 and _err(cpu.tips, gpu.tips) < 1e-3  # m
+    assert _err(cpu.root_ang_vel, gpu.root_ang_vel) < 1e-2 and _err(cpu.obj_ang_vel, gpu.obj_ang_vel) < 1e-2  # rad/s
+    assert cpu.root_ang_vel.abs().max() > 1e-3  # the wrists do turn
+    check_env_specs(envs[1], seed=0)
