@@ -15,11 +15,12 @@ bit, or the script stops. Columns:
 - ``resets/frame``: envs reset per frame (with zero actions most episodes fail at the first check);
 - ``MB/env``: resident memory per env.
 
+``--compile`` sets ``env.compile`` (the step's terms through ``torch.compile``; compiling is not timed).
 ``--no-terminations`` holds the early terminations off, so episodes run to the end of the sequence as in a
 well-trained rollout and resets are rare. Target (issue #4): env/raw >= 0.7 at 256 envs.
 
 Usage: python benchmarks/env_throughput.py [--num-envs 64 256 1024] [--frames 64] [--task residual]
-                                            [--no-terminations] [--repeats 3]
+                                            [--no-terminations] [--compile] [--repeats 3]
 """
 
 from __future__ import annotations
@@ -58,8 +59,8 @@ def bimanual_sequence():
     return load_data(cfg)[0]
 
 
-def make_env(emb, seq, sim, task: str, num_envs: int, terminations: bool) -> TrackingEnv:
-    cfg = EnvConfig(task=task, num_envs=num_envs, check_after=None if terminations else 10**9)
+def make_env(emb, seq, sim, task: str, num_envs: int, terminations: bool, compile: bool = False) -> TrackingEnv:
+    cfg = EnvConfig(task=task, num_envs=num_envs, check_after=None if terminations else 10**9, compile=compile)
     return TrackingEnv(emb, [seq], OmegaConf.structured(cfg), sim)
 
 
@@ -169,12 +170,13 @@ def main() -> None:
     ap.add_argument("--task", default="residual", choices=["imitator", "residual"])
     ap.add_argument("--no-terminations", action="store_true", help="episodes end only at the end of the sequence")
     ap.add_argument("--repeats", type=int, default=3, help="timed runs of each; the medians are printed")
+    ap.add_argument("--compile", action="store_true", help="env.compile=true: the step's terms via torch.compile")
     args = ap.parse_args()
     torch.set_num_threads(1)  # the physics thread pool uses the cores; the env's torch work is small
     emb, sim, seq = load_embodiment("inspire"), OmegaConf.structured(SimConfig()), bimanual_sequence()
     threads = sim.threads
     print(
-        f"bimanual inspire + {seq.object_names}, task={args.task}, terminations "
+        f"bimanual inspire + {seq.object_names}, task={args.task}, compile={args.compile}, terminations "
         f"{'off' if args.no_terminations else 'on'}, {os.cpu_count()} CPUs, {sim.substeps} substeps of "
         f"{sim.timestep:.4f} s per frame, medians of {args.repeats} runs of {args.frames} frames"
     )
@@ -184,9 +186,9 @@ def main() -> None:
     )
     for n in args.num_envs:
         before = rss_mb()
-        env = make_env(emb, seq, sim, args.task, n, not args.no_terminations)
+        env = make_env(emb, seq, sim, args.task, n, not args.no_terminations, args.compile)
         per_env = (rss_mb() - before) / n
-        run_env(env, 4)  # warm-up
+        run_env(env, 4)  # warm-up (and compilation with --compile)
         env_s, raw_s, fixed_s, resets = [], [], [], 0
         for _ in range(args.repeats):
             seconds, resets, start, log = run_env(env, args.frames)

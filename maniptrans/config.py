@@ -363,6 +363,9 @@ class EnvConfig:
     init_noise_rot_deg: float = 10.0
     init_noise_joint: float = 0.05  # rad
     success_margin: int = 4  # an episode succeeds when it reaches frame T - 1 - margin without failing
+    # run a step's rewards, terminations and observations through torch.compile (~3x faster terms; the first
+    # env of a shape compiles for ~20 s, later runs load Inductor's cache)
+    compile: bool = False
     rewards: RewardConfig = field(default_factory=RewardConfig)
     terminations: TerminationConfig = field(default_factory=TerminationConfig)
     curriculum: CurriculumConfig = field(default_factory=CurriculumConfig)

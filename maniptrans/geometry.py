@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import functools
 import math
 
 import torch
@@ -82,30 +81,28 @@ _HAMILTON_TERMS = (
 )
 
 
-@functools.cache
-def _hamilton(dtype: torch.dtype, device: torch.device) -> torch.Tensor:
-    H = torch.zeros(4, 4, 4, dtype=dtype)
+def _hamilton_matrix() -> torch.Tensor:
+    H = torch.zeros(4, 4, 4, dtype=torch.float64)
     for k, terms in enumerate(_HAMILTON_TERMS):
         for i, j, sign in terms:
             H[i, j, k] = sign
-    return H.reshape(16, 4).to(device)
+    return H.reshape(16, 4)
 
 
-@functools.cache
-def _conj_sign(dtype: torch.dtype, device: torch.device) -> torch.Tensor:
-    return torch.tensor([1.0, -1.0, -1.0, -1.0], dtype=dtype, device=device)
+_HAMILTON = _hamilton_matrix()  # (16, 4); .to(x) is free where x has its dtype and device
+_CONJ_SIGN = torch.tensor([1.0, -1.0, -1.0, -1.0], dtype=torch.float64)
 
 
 def quat_mul(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
     """Hamilton product ``a * b`` of quaternions ``(..., 4)`` (wxyz, broadcasting), as one outer product and
     one matrix product (three ops: this runs in every environment step)."""
     outer = (a[..., :, None] * b[..., None, :]).flatten(-2)  # (..., 16): a_i b_j
-    return outer @ _hamilton(outer.dtype, outer.device)
+    return outer @ _HAMILTON.to(outer)
 
 
 def quat_conj(q: torch.Tensor) -> torch.Tensor:
     """Conjugate (the inverse of a unit quaternion), ``(..., 4)`` wxyz."""
-    return q * _conj_sign(q.dtype, q.device)
+    return q * _CONJ_SIGN.to(q)
 
 
 def quat_apply(q: torch.Tensor, v: torch.Tensor) -> torch.Tensor:

@@ -16,14 +16,14 @@ class TerminationParams:
     """Thresholds, the curriculum scale and what the contact test needs.
 
     Attributes:
-        scale: curriculum scale ``s`` (0.7 in evaluation).
+        scale: curriculum scale ``s`` (0.7 in evaluation): a float or a 0-d tensor.
         group_threshold: ``(G,)`` hand-failure distance per finger group at s = 0.7 (m).
         reward: the reward parameters (finger-group masks).
         cfg: a :class:`maniptrans.config.TerminationConfig`.
         no_contact_frames: ``(N, H, 5)`` consecutive frames each contact body has felt no force.
     """
 
-    scale: float
+    scale: float | torch.Tensor
     group_threshold: torch.Tensor
     reward: object
     cfg: object

@@ -24,13 +24,12 @@ from maniptrans.data.objects import BPSEncoder, RigidObject, object_mesh
 from maniptrans.data.schema import Sequence
 from maniptrans.embodiments import Embodiment
 from maniptrans.envs.curriculum import Curriculum
-from maniptrans.envs.errors import contact_magnitudes, object_angles, object_distances, point_distances, tip_distances
 from maniptrans.envs.observations import ObsContext
 from maniptrans.envs.reference import HandInit, ReferenceBank
-from maniptrans.envs.rewards import RewardParams, fingers
+from maniptrans.envs.rewards import RewardParams
 from maniptrans.envs.state import TERM_DTYPE, SimState, StateReader
+from maniptrans.envs.step_terms import StepTerms, observation_groups, tracking_errors
 from maniptrans.envs.tasks import TASKS, Task
-from maniptrans.envs.terminations import TerminationParams
 from maniptrans.geometry import quat_apply, quat_conj, quat_mul, rotvec_to_quat
 from maniptrans.sim import backend_class
 from maniptrans.sim.scene import build_scene
@@ -108,6 +107,16 @@ class TrackingEnv(EnvBase):
         self.num_objects = len(objs)
         self._setup_constants(hands, objs, objects_cfg)
         self._setup_buffers()
+        self.step_terms = StepTerms(
+            self.task,
+            self.bank.unpack,
+            self.reward_params,
+            self.group_threshold,
+            cfg.terminations,
+            self.obs_ctx,
+            bool(self.num_objects),
+            compile=cfg.compile,
+        )
         self.curriculum = Curriculum(cfg.curriculum, self.task.threshold_frames, self.task.ramp_physics, cfg.training)
         self._make_specs()
 
@@ -189,7 +198,7 @@ class TrackingEnv(EnvBase):
         self.state: SimState | None = None
         # (N,) outputs into which a partial reset writes the rows of its envs: TorchRL takes only those rows
         self._reset_buffer: TensorDict | None = None
-        self._next_rows: torch.Tensor | None = None  # (N, D) packed reference at each env's next frame
+        self._next_cache: torch.Tensor | None = None  # (N, D) packed reference at each env's next frame
         self._next_key = torch.zeros(N, dtype=torch.long)  # its (sequence, frame), as seq * stride + frame
         self._key_stride = int(self.bank.length.max()) + 2
 
@@ -198,6 +207,7 @@ class TrackingEnv(EnvBase):
         ids = torch.arange(N)
         self._reset_envs(ids)
         obs = self._observations()
+        self._obs_widths = [v.shape[-1] for v in obs.values()]
         lim = self.sim_cfg.wrist_ctrl_limit
         per_hand = torch.cat([torch.full((6,), lim), torch.ones(self.n_joints)])
         high = per_hand.repeat(len(self.sides))
@@ -238,23 +248,23 @@ class TrackingEnv(EnvBase):
         :meth:`ReferenceBank.frame`."""
         return self.bank.frame(self.seq if seq is None else seq, t, extra)
 
-    def _next_reference(self, ids: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
-        """The reference at each env's next frame (what its observation shows); kept, as the next step's reward
-        frame, in packed rows that a reset updates for its envs only."""
+    def _next_rows(self, ids: torch.Tensor | None = None) -> torch.Tensor:
+        """Packed reference rows at each env's next frame (what its observation shows), of every env or of envs
+        ``ids``; kept, as the next step's reward frame, in rows that a reset updates for its envs only."""
         if ids is None:
-            self._next_rows = self.bank.lookup(self.seq, self.t + 1)
+            self._next_cache = self.bank.lookup(self.seq, self.t + 1)
             self._next_key = self.seq * self._key_stride + self.t + 1
-            return self.bank.unpack(self._next_rows)
+            return self._next_cache
         rows = self.bank.lookup(self.seq[ids], self.t[ids] + 1)
-        self._next_rows[ids] = rows
+        self._next_cache[ids] = rows
         self._next_key[ids] = self.seq[ids] * self._key_stride + self.t[ids] + 1
-        return self.bank.unpack(rows)
+        return rows
 
-    def _current_reference(self) -> dict[str, torch.Tensor]:
-        """The reference at each env's frame ``t``: the rows kept by the last observation when they match."""
-        if self._next_rows is not None and torch.equal(self._next_key, self.seq * self._key_stride + self.t):
-            return self.bank.unpack(self._next_rows)
-        return self.reference(self.t)
+    def _current_rows(self) -> torch.Tensor:
+        """Packed reference rows at each env's frame ``t``: those kept by the last observation when they match."""
+        if self._next_cache is not None and torch.equal(self._next_key, self.seq * self._key_stride + self.t):
+            return self._next_cache
+        return self.bank.lookup(self.seq, self.t)
 
     # ------------------------------------------------------------------ reset
     def _reset_envs(self, ids: torch.Tensor) -> SimState | None:
@@ -393,28 +403,24 @@ class TrackingEnv(EnvBase):
         s = self.reader.read(self.backend, self.prev_points)
         self.prev_points = s.points.clone()
         self.state = s
-        ref = self._current_reference()
-        terms = self._rewards(s, ref)  # (N, T)
-        fails = self._terminations(s, ref)
-        failed = torch.zeros(self.cfg.num_envs, dtype=torch.bool)
-        for f in fails.values():
-            failed |= f
-        failed &= self.steps >= (self.cfg.check_after if self.cfg.check_after is not None else self.task.check_after)
-        terminated = failed | diverged
+        terms, failures, obs_flat, self.no_contact, errors = self.step_terms(
+            s, self._current_rows(), self._next_rows(), self.no_contact, self.obs_ctx.gravity, self.curriculum.scale
+        )
+        check_after = self.cfg.check_after if self.cfg.check_after is not None else self.task.check_after
+        terminated = (failures.any(-1) & (self.steps >= check_after)) | diverged
         last = self.bank.length[self.seq] - 1
         truncated = (self.t >= last) & ~terminated
         success = truncated | ((self.t >= last - self.cfg.success_margin) & ~terminated)
-        any_diverged = bool(diverged.any())
-        if any_diverged:
+        if bool(diverged.any()):  # the state of a diverged env is garbage until its reset: keep it out of the batch
             self.diverged_total += int(diverged.sum())
             terms = torch.where(diverged[:, None], torch.zeros_like(terms), terms)
+            obs_flat = torch.where(diverged[:, None], torch.zeros_like(obs_flat), obs_flat)
         reward = terms.sum(-1)
         done = terminated | truncated
         self.needs_reset |= done
-        obs = self._observations()
-        if any_diverged:  # the state of a diverged env is garbage until its reset: keep it out of the batch
-            obs = {k: torch.where(diverged[:, None], torch.zeros_like(v), v) for k, v in obs.items()}
-        out = self._output(obs, terms, success, diverged, fails, ref)
+        obs = dict(zip(self.task.observations, torch.split(obs_flat, self._obs_widths, -1), strict=True))
+        fails = {k: failures[:, i] for i, k in enumerate(self.task.terminations)}
+        out = self._output(obs, terms, success, diverged, fails, errors=errors)
         out.update(
             {
                 "reward": reward.float()[:, None],
@@ -430,28 +436,15 @@ class TrackingEnv(EnvBase):
         """Names of the reward terms, in the order of the columns of the step's terms."""
         return list(self.task.rewards) + list(self.reward_params.group_names)
 
-    def _rewards(self, s: SimState, ref: dict) -> torch.Tensor:
-        """``(N, T)`` every reward term (NaN -> 0), columns in :attr:`reward_term_names` order."""
-        p = self.reward_params
-        terms = [fn(s, ref, p) for fn in self.task.rewards.values()] + list(fingers(s, ref, p).values())
-        return torch.nan_to_num(torch.stack(terms, -1), nan=0.0)
-
-    def _terminations(self, s: SimState, ref: dict) -> dict[str, torch.Tensor]:
-        touching = contact_magnitudes(s) > 1e-6
-        self.no_contact = torch.where(touching, torch.zeros_like(self.no_contact), self.no_contact + 1)
-        p = TerminationParams(
-            self.curriculum.scale, self.group_threshold, self.reward_params, self.cfg.terminations, self.no_contact
-        )
-        return {name: fn(s, ref, p) for name, fn in self.task.terminations.items()}
-
     def _observations(self, ids: torch.Tensor | None = None, state: SimState | None = None) -> dict[str, torch.Tensor]:
         """Observation groups of every env, or of envs ``ids`` only (whose state is ``state`` when given)."""
         if ids is None:
-            state, ref, ctx = self.state, self._next_reference(), self.obs_ctx
+            state, ctx = self.state, self.obs_ctx
         else:
-            state, ref = state if state is not None else self.state.rows(ids), self._next_reference(ids)
+            state = state if state is not None else self.state.rows(ids)
             ctx = dataclasses.replace(self.obs_ctx, gravity=self.obs_ctx.gravity[ids])
-        return {k: torch.nan_to_num(fn(state, ref, ctx)).float() for k, fn in self.task.observations.items()}
+        ref = self.bank.unpack(self._next_rows(ids))
+        return dict(zip(self.task.observations, observation_groups(self.task, state, ref, ctx), strict=True))
 
     def _output(
         self,
@@ -464,13 +457,15 @@ class TrackingEnv(EnvBase):
         ids: torch.Tensor | None = None,
         state: SimState | None = None,
         nonzero_only: bool = False,
+        errors: torch.Tensor | None = None,
     ) -> TensorDict:
         """The non-MDP outputs (observations, reward terms ``(N, T)``, info) of every env, or of envs ``ids`` only
         (whose state is ``state`` when given).
 
         With ``nonzero_only`` (a partial reset) the outputs that are zero right after a reset (reward terms, success,
         divergence, failures, episode steps) are left out: TorchRL's reset fills keys missing from the reset's
-        output with zeros in the reset rows, and a reset is cheaper by as many entries."""
+        output with zeros in the reset rows, and a reset is cheaper by as many entries. ``errors`` ``(N, 4)``: the
+        tracking errors when already computed (see :func:`~maniptrans.envs.step_terms.tracking_errors`)."""
         rows = slice(None) if ids is None else ids
         N = self.cfg.num_envs if ids is None else len(ids)
         if state is None:
@@ -479,17 +474,10 @@ class TrackingEnv(EnvBase):
         zeros = torch.zeros(N, 1, dtype=torch.bool)
         names = self.reward_term_names
         terms = torch.zeros(N, len(names)) if terms is None else terms.float()
-        ref = ref if ref is not None else self.reference(t, seq)  # tracking errors (m) at the current frame
-        joint_err = point_distances(state, ref).mean((-1, -2))
-        tip_err = tip_distances(state, ref).mean((-1, -2))
-        if self.num_objects:  # m and rad, mean over objects
-            obj_pos_err, obj_rot_err = object_distances(state, ref).mean(-1), object_angles(state, ref).mean(-1)
-        else:
-            obj_pos_err = obj_rot_err = torch.zeros(N, dtype=TERM_DTYPE)
+        if errors is None:  # tracking errors (m, rad) at the current frame
+            ref = ref if ref is not None else self.reference(t, seq)
+            errors = tracking_errors(state, ref, bool(self.num_objects))
         counters = torch.stack([t, self.steps[rows], seq], -1)  # a copy: the env's counters change in place
-        errors = torch.stack(
-            [torch.nan_to_num(joint_err, nan=1.0), torch.nan_to_num(tip_err, nan=1.0), obj_pos_err, obj_rot_err], -1
-        ).float()
         info = {
             "success": zeros if success is None else success[:, None],
             "diverged": zeros if diverged is None else diverged[:, None],

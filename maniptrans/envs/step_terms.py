@@ -1,0 +1,141 @@
+"""A step's terms as one pure tensor function: rewards, terminations, observations and tracking errors.
+
+The environment calls it once per step on the whole batch. It is a few hundred small tensor ops; with
+``env.compile`` it goes through ``torch.compile`` (fixed shapes), which fuses them into a few kernels (about 3x
+faster on the CPU; on the GPU it also saves hundreds of kernel launches). The first call compiles (~20 s; later
+runs load Inductor's cache); where compiling fails (no C++ compiler) it warns once and runs eagerly.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+from collections.abc import Callable
+
+import torch
+
+from maniptrans.envs.errors import (
+    contact_magnitudes,
+    object_angles,
+    object_distances,
+    point_distances,
+    tip_distances,
+)
+from maniptrans.envs.observations import ObsContext
+from maniptrans.envs.rewards import RewardParams, fingers
+from maniptrans.envs.state import TERM_DTYPE, SimState
+from maniptrans.envs.tasks import Task
+from maniptrans.envs.terminations import TerminationParams
+
+log = logging.getLogger(__name__)
+
+STATE_FIELDS = tuple(f.name for f in dataclasses.fields(SimState) if f.name != "derived")
+
+
+def observation_groups(task: Task, s: SimState, next_ref: dict, ctx: ObsContext) -> list[torch.Tensor]:
+    """Every observation group of ``task``, ``(N, D_g)`` float32 each (NaN -> 0), in the task's order."""
+    return [torch.nan_to_num(fn(s, next_ref, ctx)).float() for fn in task.observations.values()]
+
+
+def reward_terms(task: Task, s: SimState, ref: dict, params: RewardParams) -> torch.Tensor:
+    """``(N, T)`` every reward term of ``task`` then the finger groups (NaN -> 0)."""
+    terms = [fn(s, ref, params) for fn in task.rewards.values()] + list(fingers(s, ref, params).values())
+    return torch.nan_to_num(torch.stack(terms, -1), nan=0.0)
+
+
+def tracking_errors(s: SimState, ref: dict, has_objects: bool) -> torch.Tensor:
+    """``(N, 4)`` float32: mean keypoint and fingertip distance (m; 1 where undefined), mean object position (m)
+    and rotation (rad) error (0 without objects)."""
+    joint = torch.nan_to_num(point_distances(s, ref).mean((-1, -2)), nan=1.0)
+    tip = torch.nan_to_num(tip_distances(s, ref).mean((-1, -2)), nan=1.0)
+    if has_objects:
+        pos, rot = object_distances(s, ref).mean(-1), object_angles(s, ref).mean(-1)
+    else:
+        pos = rot = torch.zeros_like(joint)
+    return torch.stack([joint, tip, pos, rot], -1).float()
+
+
+class StepTerms:
+    """The terms of a step from the state and the packed reference rows (see :meth:`ReferenceBank.lookup`).
+
+    Args:
+        task: which terms run.
+        unpack: packed reference rows ``(N, D)`` -> named views.
+        reward_params: reward weights, decays and finger groups.
+        group_threshold: ``(G,)`` hand-failure distances (m).
+        termination_cfg: a :class:`maniptrans.config.TerminationConfig`.
+        obs_ctx: observation constants (BPS codes, joint limits; gravity is passed per call).
+        has_objects: whether the scene has objects.
+        compile: run through ``torch.compile``.
+    """
+
+    def __init__(
+        self,
+        task: Task,
+        unpack: Callable[[torch.Tensor], dict[str, torch.Tensor]],
+        reward_params: RewardParams,
+        group_threshold: torch.Tensor,
+        termination_cfg,
+        obs_ctx: ObsContext,
+        has_objects: bool,
+        compile: bool = False,
+    ):
+        self.task, self.unpack, self.reward_params = task, unpack, reward_params
+        self.group_threshold, self.termination_cfg = group_threshold, termination_cfg
+        self.obs_ctx, self.has_objects = obs_ctx, has_objects
+        self._run = torch.compile(self.compute, dynamic=False) if compile else self.compute
+        self._compiled = compile
+
+    def compute(
+        self,
+        fields: tuple[torch.Tensor | None, ...],
+        ref_rows: torch.Tensor,
+        next_rows: torch.Tensor,
+        no_contact: torch.Tensor,
+        gravity: torch.Tensor,
+        scale: torch.Tensor,
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+        """The terms of one step.
+
+        Args:
+            fields: the :class:`SimState` fields in :data:`STATE_FIELDS` order.
+            ref_rows: ``(N, D)`` packed reference at the frame the state should match.
+            next_rows: ``(N, D)`` packed reference at the next frame (what the observation shows).
+            no_contact: ``(N, H, 5)`` frames each contact body has felt no force, before this step.
+            gravity: ``(N,)`` gravity magnitude per env (m/s^2).
+            scale: ``()`` curriculum threshold scale.
+
+        Returns:
+            ``terms`` ``(N, T)``, ``failures`` ``(N, F)`` bool (the task's terminations, in order),
+            ``observations`` ``(N, D_obs)`` float32 (the groups concatenated in order), the updated
+            ``no_contact`` and ``errors`` ``(N, 4)`` (see :func:`tracking_errors`).
+        """
+        s = SimState(**dict(zip(STATE_FIELDS, fields, strict=True)))
+        ref, next_ref = self.unpack(ref_rows), self.unpack(next_rows)
+        terms = reward_terms(self.task, s, ref, self.reward_params)
+        touching = contact_magnitudes(s) > 1e-6
+        no_contact = torch.where(touching, torch.zeros_like(no_contact), no_contact + 1)
+        p = TerminationParams(scale, self.group_threshold, self.reward_params, self.termination_cfg, no_contact)
+        failures = torch.stack([fn(s, ref, p) for fn in self.task.terminations.values()], -1)
+        ctx = dataclasses.replace(self.obs_ctx, gravity=gravity)
+        observations = torch.cat(observation_groups(self.task, s, next_ref, ctx), -1)
+        return terms, failures, observations, no_contact, tracking_errors(s, ref, self.has_objects)
+
+    def __call__(self, state: SimState, ref_rows, next_rows, no_contact, gravity, scale: float):
+        """:meth:`compute` on ``state`` (compiled when asked; eager where compiling fails)."""
+        args = (
+            tuple(getattr(state, k) for k in STATE_FIELDS),
+            ref_rows,
+            next_rows,
+            no_contact,
+            gravity,
+            torch.tensor(scale, dtype=TERM_DTYPE),
+        )
+        try:
+            return self._run(*args)
+        except Exception as e:  # noqa: BLE001 - any compiler failure: fall back to the same function, eagerly
+            if not self._compiled:
+                raise
+            log.warning("torch.compile of the step terms failed (%s: %s); running them eagerly", type(e).__name__, e)
+            self._run, self._compiled = self.compute, False
+            return self._run(*args)
