@@ -377,7 +377,7 @@ class TrackingEnv(EnvBase):
 
     def _apply_curriculum(self) -> None:
         """Gravity and object friction of the residual curriculum, updated in steps of 1/64 of their range
-        (each gravity update re-derives the model constants of every simulation)."""
+        (the backends write them into per-simulation model fields)."""
         if not self.task.ramp_physics:
             return
         c = self.curriculum
