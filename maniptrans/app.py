@@ -138,7 +138,8 @@ def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     train_seqs = seqs[: len(seqs) - n_held] if n_held else seqs
     env = TrackingEnv(emb, train_seqs, cfg.stage.env, cfg.sim, [side], _env_inits(emb, train_seqs, [side]), cfg.objects)
     policy = build_imitator_policy(env, cfg.algo.network)
-    eval_cfg = OmegaConf.merge(cfg.stage.env, {"training": False, "num_envs": len(held_out)})
+    # evaluation envs are small and short-lived: not worth compiling their terms
+    eval_cfg = OmegaConf.merge(cfg.stage.env, {"training": False, "num_envs": len(held_out), "compile": False})
 
     def eval_env():
         return TrackingEnv(emb, held_out, eval_cfg, cfg.sim, [side], _env_inits(emb, held_out, [side]), cfg.objects)
@@ -237,7 +238,7 @@ def _train_residual(cfg: DictConfig, run_dir: Path) -> TrainedResidual:
     algo = OmegaConf.merge(cfg.algo, {"warmup_epochs": max(cfg.algo.warmup_epochs, cfg.stage.warmup_epochs)})
 
     def make_env(**changes):
-        eval_cfg = OmegaConf.merge(env_cfg, {"training": False, "num_envs": 1, **changes})
+        eval_cfg = OmegaConf.merge(env_cfg, {"training": False, "num_envs": 1, "compile": False, **changes})
         return TrackingEnv(emb, [seq], eval_cfg, cfg.sim, seq.sides, inits, cfg.objects)
 
     meta = {

@@ -94,7 +94,7 @@ class StepTerms:
         no_contact: torch.Tensor,
         gravity: torch.Tensor,
         scale: torch.Tensor,
-    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+    ) -> tuple[torch.Tensor, torch.Tensor, tuple[torch.Tensor, ...], torch.Tensor, torch.Tensor]:
         """The terms of one step.
 
         Args:
@@ -106,9 +106,9 @@ class StepTerms:
             scale: ``()`` curriculum threshold scale.
 
         Returns:
-            ``terms`` ``(N, T)``, ``failures`` ``(N, F)`` bool (the task's terminations, in order),
-            ``observations`` ``(N, D_obs)`` float32 (the groups concatenated in order), the updated
-            ``no_contact`` and ``errors`` ``(N, 4)`` (see :func:`tracking_errors`).
+            ``terms`` ``(N, T)``, ``failures`` ``(N, F)`` bool (the task's terminations, in order), the
+            observation groups ``(N, D_g)`` float32 (in the task's order), the updated ``no_contact`` and
+            ``errors`` ``(N, 4)`` (see :func:`tracking_errors`).
         """
         s = SimState(**dict(zip(STATE_FIELDS, fields, strict=True)))
         ref, next_ref = self.unpack(ref_rows), self.unpack(next_rows)
@@ -118,7 +118,7 @@ class StepTerms:
         p = TerminationParams(scale, self.group_threshold, self.reward_params, self.termination_cfg, no_contact)
         failures = torch.stack([fn(s, ref, p) for fn in self.task.terminations.values()], -1)
         ctx = dataclasses.replace(self.obs_ctx, gravity=gravity)
-        observations = torch.cat(observation_groups(self.task, s, next_ref, ctx), -1)
+        observations = tuple(observation_groups(self.task, s, next_ref, ctx))
         return terms, failures, observations, no_contact, tracking_errors(s, ref, self.has_objects)
 
     def __call__(self, state: SimState, ref_rows, next_rows, no_contact, gravity, scale: float):

@@ -207,7 +207,6 @@ class TrackingEnv(EnvBase):
         ids = torch.arange(N)
         self._reset_envs(ids)
         obs = self._observations()
-        self._obs_widths = [v.shape[-1] for v in obs.values()]
         lim = self.sim_cfg.wrist_ctrl_limit
         per_hand = torch.cat([torch.full((6,), lim), torch.ones(self.n_joints)])
         high = per_hand.repeat(len(self.sides))
@@ -403,7 +402,7 @@ class TrackingEnv(EnvBase):
         s = self.reader.read(self.backend, self.prev_points)
         self.prev_points = s.points.clone()
         self.state = s
-        terms, failures, obs_flat, self.no_contact, errors = self.step_terms(
+        terms, failures, groups, self.no_contact, errors = self.step_terms(
             s, self._current_rows(), self._next_rows(), self.no_contact, self.obs_ctx.gravity, self.curriculum.scale
         )
         check_after = self.cfg.check_after if self.cfg.check_after is not None else self.task.check_after
@@ -414,11 +413,11 @@ class TrackingEnv(EnvBase):
         if bool(diverged.any()):  # the state of a diverged env is garbage until its reset: keep it out of the batch
             self.diverged_total += int(diverged.sum())
             terms = torch.where(diverged[:, None], torch.zeros_like(terms), terms)
-            obs_flat = torch.where(diverged[:, None], torch.zeros_like(obs_flat), obs_flat)
+            groups = [torch.where(diverged[:, None], torch.zeros_like(g), g) for g in groups]
         reward = terms.sum(-1)
         done = terminated | truncated
         self.needs_reset |= done
-        obs = dict(zip(self.task.observations, torch.split(obs_flat, self._obs_widths, -1), strict=True))
+        obs = dict(zip(self.task.observations, groups, strict=True))
         fails = {k: failures[:, i] for i, k in enumerate(self.task.terminations)}
         out = self._output(obs, terms, success, diverged, fails, errors=errors)
         out.update(

@@ -49,8 +49,10 @@ class EnvSettings:
 
 
 def evaluation_env_config(env_cfg, num_envs: int, task: str | None = None):
-    """``env_cfg`` (an ``EnvConfig`` node or dict) for deterministic evaluation: ``training=False``, ``num_envs``."""
-    cfg = OmegaConf.merge(OmegaConf.structured(EnvConfig), env_cfg, {"training": False, "num_envs": int(num_envs)})
+    """``env_cfg`` (an ``EnvConfig`` node or dict) for deterministic evaluation: ``training=False``, ``num_envs``,
+    terms not compiled (a few short rollouts)."""
+    changes = {"training": False, "num_envs": int(num_envs), "compile": False}
+    cfg = OmegaConf.merge(OmegaConf.structured(EnvConfig), env_cfg, changes)
     if task is not None:
         cfg.task = task
     return cfg

@@ -57,7 +57,7 @@ def record_one(cfg, emb: Embodiment, seq: Sequence):
         raise ValueError(f"stage.method={stage.method!r}: not a built-in method; expected one of {sorted(BASELINES)}")
     task = "residual" if seq.object_names else "imitator"
     env_cfg = OmegaConf.merge(
-        OmegaConf.structured(EnvConfig), stage.env, {"training": False, "num_envs": 1, "task": task}
+        OmegaConf.structured(EnvConfig), stage.env, {"training": False, "num_envs": 1, "task": task, "compile": False}
     )
     inits = retargeted_inits(emb, [seq], seq.sides)
     env = TrackingEnv(emb, [seq], env_cfg, cfg.sim, seq.sides, inits, cfg.objects)

@@ -27,7 +27,8 @@ def test_compiled_step_terms_equal_the_eager_ones():
     assert env.step_terms._compiled, "torch.compile fell back to eager: no C++ compiler?"
     fields = tuple(getattr(env.state, k) for k in STATE_FIELDS)
     eager = env.step_terms.compute(fields, rows, next_rows, env.no_contact, gravity, torch.tensor(0.8))
-    for got, want in zip(compiled, eager, strict=True):
+    flat = [*compiled[:2], *compiled[2], *compiled[3:]], [*eager[:2], *eager[2], *eager[3:]]
+    for got, want in zip(*flat, strict=True):
         if want.is_floating_point():
             torch.testing.assert_close(got, want, atol=1e-5, rtol=1e-4)
         else:
