@@ -342,7 +342,7 @@ class CurriculumConfig:
     training the residual stage's gravity 0 -> 1 and object friction 3x -> 1x over ``ramp_frames``.
     """
 
-    threshold_frames: float = 128000.0  # T; the residual stage uses 3200
+    threshold_frames: float | None = None  # T; None: the task's (imitator 128000, residual 3200)
     ramp_frames: float = 1920.0
     gravity_start: float = 0.0
     friction_start: float = 3.0

@@ -117,7 +117,9 @@ class TrackingEnv(EnvBase):
             bool(self.num_objects),
             compile=cfg.compile,
         )
-        self.curriculum = Curriculum(cfg.curriculum, self.task.threshold_frames, self.task.ramp_physics, cfg.training)
+        T = cfg.curriculum.threshold_frames
+        T = self.task.threshold_frames if T is None else T  # the config's when set, else the task's
+        self.curriculum = Curriculum(cfg.curriculum, T, self.task.ramp_physics, cfg.training)
         self._make_specs()
 
     # ------------------------------------------------------------------ set-up

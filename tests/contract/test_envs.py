@@ -1,10 +1,12 @@
 """Every embodiment x single/bimanual x imitator/residual: the TorchRL env contract and its behaviour."""
 
+import math
+
 import pytest
 import torch
 from torchrl.envs.utils import check_env_specs
 
-from maniptrans.config import EnvConfig, SimConfig
+from maniptrans.config import CurriculumConfig, EnvConfig, SimConfig
 from maniptrans.embodiments import list_embodiments, load_embodiment
 from maniptrans.envs.tracking import TrackingEnv
 from tests.sequences import fk_sequence
@@ -78,6 +80,15 @@ def test_residual_curriculum_ramps_gravity():
         td = env.step(td)["next"]
     g = env.backend._gravity
     assert g is not None and abs(g[0, 2]) < 9.81 * 0.01  # gravity starts near zero in residual training
+
+
+def test_threshold_curriculum_length_comes_from_the_config_or_the_task():
+    assert make_env("mano", ("right",), "residual", num_envs=2).curriculum.T == 3200.0  # the residual task's
+    assert make_env("mano", ("right",), "imitator", num_envs=2).curriculum.T == 128000.0
+    env = make_env("mano", ("right",), "residual", num_envs=2, curriculum=CurriculumConfig(threshold_frames=50.0))
+    assert env.curriculum.T == 50.0
+    env.curriculum.advance(50)
+    assert abs(env.curriculum.scale - (0.7 + 0.3 / (2 * math.e))) < 1e-9
 
 
 def test_partial_reset_matches_a_full_recompute():
