@@ -15,7 +15,7 @@ from maniptrans.envs.state import SimState
 from maniptrans.geometry import quat_angle
 
 
-def _memo(s: SimState, ref: dict | None, key: str, compute: Callable[[], torch.Tensor]) -> torch.Tensor:
+def _memo(s: SimState, ref: dict | None, key, compute: Callable[[], torch.Tensor]) -> torch.Tensor:
     slot = (key, id(ref))
     value = s.derived.get(slot)
     if value is None:
@@ -40,7 +40,7 @@ def group_errors(s: SimState, ref: dict, group_mask: torch.Tensor) -> torch.Tens
         count = group_mask.sum(-1).clamp_min(1.0)
         return torch.einsum("nhp,gp->nhg", point_distances(s, ref), group_mask) / count
 
-    return _memo(s, ref, "groups", compute)
+    return _memo(s, ref, ("groups", id(group_mask)), compute)
 
 
 def object_distances(s: SimState, ref: dict) -> torch.Tensor:

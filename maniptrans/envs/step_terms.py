@@ -1,9 +1,10 @@
 """A step's terms as one pure tensor function: rewards, terminations, observations and tracking errors.
 
 The environment calls it once per step on the whole batch. It is a few hundred small tensor ops; with
-``env.compile`` it goes through ``torch.compile`` (fixed shapes), which fuses them into a few kernels (about 3x
-faster on the CPU; on the GPU it also saves hundreds of kernel launches). The first call compiles (~20 s; later
-runs load Inductor's cache); where compiling fails (no C++ compiler) it warns once and runs eagerly.
+``env.compile`` it goes through ``torch.compile`` (fixed shapes), which fuses them into a few kernels: about 3x
+faster on the CPU; on the GPU it should also save hundreds of kernel launches (unmeasured). The first call
+compiles (~20 s; later runs load Inductor's cache); where compiling fails (no C++ compiler) it warns once and runs
+eagerly.
 """
 
 from __future__ import annotations

@@ -454,7 +454,6 @@ class TrackingEnv(EnvBase):
         success=None,
         diverged=None,
         fails=None,
-        ref=None,
         ids: torch.Tensor | None = None,
         state: SimState | None = None,
         nonzero_only: bool = False,
@@ -476,8 +475,7 @@ class TrackingEnv(EnvBase):
         names = self.reward_term_names
         terms = torch.zeros(N, len(names)) if terms is None else terms.float()
         if errors is None:  # tracking errors (m, rad) at the current frame
-            ref = ref if ref is not None else self.reference(t, seq)
-            errors = tracking_errors(state, ref, bool(self.num_objects))
+            errors = tracking_errors(state, self.reference(t, seq), bool(self.num_objects))
         counters = torch.stack([t, self.steps[rows], seq], -1)  # a copy: the env's counters change in place
         info = {
             "success": zeros if success is None else success[:, None],
