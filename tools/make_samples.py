@@ -20,7 +20,7 @@ from maniptrans.data.synthetic import hand_object_sequence, sequence_generator
 OUT = Path(__file__).resolve().parents[1] / "datasets" / "samples"
 SAMPLES = {
     "bimanual_lift": SyntheticDataConfig(
-        kind="hand_object", tasks=["bimanual_lift"], seconds=4.0, seed=1, num_sequences=1
+        kind="hand_object", tasks=["bimanual_lift"], shapes=["box"], seconds=4.0, seed=1, num_sequences=1
     ),
     "hand_only": SyntheticDataConfig(kind="hand_only", sides=["right"], seconds=2.0, seed=2, num_sequences=1),
 }

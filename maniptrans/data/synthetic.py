@@ -554,11 +554,13 @@ class GraspSpec:
     """Where and how a hand grasps an object (axes in the object frame).
 
     Attributes:
-        mode: ``wrap`` (thumb against fingers across ``axis``, palm on the ``normal`` side) or ``press`` (all five
-            fingertips on the face whose outward normal is ``normal``; the large bimanual objects).
+        mode: ``wrap`` (thumb against fingers across ``axis``, palm on the ``normal`` side), ``press`` (all five
+            fingertips on the face whose outward normal is ``normal``) or ``flat`` (palm and finger pads flat on that
+            face, every joint centre at its skin depth from the surface: how people hold a big box between two
+            hands; the large bimanual objects).
         normal: ``(3,)`` unit object-frame direction from the object towards the palm.
-        axis: ``(3,)`` wrap: the opposition axis (fingers on its + side, thumb on its - side); press: the direction
-            the fingers point.
+        axis: ``(3,)`` wrap: the opposition axis (fingers on its + side, thumb on its - side); press and flat: the
+            direction the fingers point.
         depth: wrap: how far (m) from the ``normal`` extreme of the object the contacts lie.
         fingers: wrap: how many of index, middle, ring, pinky touch (1-4); press: all do.
         avoid: ``(P, 3)`` world points (another hand) to keep at least 2 cm away from, or None.
@@ -669,8 +671,13 @@ def _grasp_objective(
     tip_pos = kp[:, list(TIPS)]
     if goal.dim() == 2:
         cost = cost + pull * (((tip_pos[:, mask] - goal[mask]) * 100.0) ** 2).sum((-1, -2))
-    else:
-        cost = cost + pull * (((tip_pos.mean(1) - goal) * 100.0) ** 2).sum(-1)
+    else:  # press: the tips centre on the face; flat: the whole hand does, so that the grip spans the centre
+        centre = kp[:, 1:].mean(1) if spec.mode == "flat" else tip_pos.mean(1)
+        cost = cost + pull * (((centre - goal) * 100.0) ** 2).sum(-1)
+    if spec.mode == "flat":  # palm and finger joints at skin depth: pressed onto the face, not hovering
+        skin = _point_margins() * 100.0
+        skin[list(TIPS)] = 0.5  # tip keypoints are the pads' centres, 5 mm under the skin
+        cost = cost + 10.0 * ((sd - skin).clamp_min(0.0) ** 2).sum(-1)
     if spec.table:
         cost = cost + 30.0 * ((TABLE_MARGIN - pts[..., 2]).clamp_min(0.0) * 100.0).pow(2).sum(-1)
     if spec.avoid is not None:
@@ -730,20 +737,21 @@ def _solve_grasp(side, prim, obj_pos, obj_quat, spec, gen, candidates, iters) ->
         goal = obj_pos + targets @ R_o.T
         centre = goal[mask].mean(0)
         names = ("grasp", "tripod", "pinch")
-    elif spec.mode == "press":
+    elif spec.mode in ("press", "flat"):
         mask = torch.ones(5, dtype=torch.bool)
         goal = obj_pos + R_o @ (spec.normal * extent_along(prim, spec.normal))
         centre = goal + 0.01 * n_w
-        names = ("relaxed",)
+        names = ("relaxed",) if spec.mode == "press" else ("flat",)
     else:
-        raise ValueError(f"unknown grasp mode {spec.mode!r}; expected wrap or press")
+        raise ValueError(f"unknown grasp mode {spec.mode!r}; expected wrap, press or flat")
     q_ref = torch.stack([random_pose(gen, names, noise=0.05) for _ in range(K)])
     jitter = 0.12 * torch.randn(K, 3, generator=gen)
     jitter[0] = 0.0
     R_init = rotvec_matrix(jitter) @ R0
     # place the wrist so that the reference pose's contacting tips centre on the contacts
-    tips0 = mano_keypoints(side, q_ref, torch.zeros(K, 3), torch.eye(3).expand(K, 3, 3))[:, list(TIPS)]
-    pos_init = centre - (R_init @ tips0[:, mask].mean(1)[..., None]).squeeze(-1)
+    kp0 = mano_keypoints(side, q_ref, torch.zeros(K, 3), torch.eye(3).expand(K, 3, 3))
+    anchor = kp0[:, 1:].mean(1) if spec.mode == "flat" else kp0[:, list(TIPS)][:, mask].mean(1)
+    pos_init = centre - (R_init @ anchor[..., None]).squeeze(-1)
     dp = torch.zeros(K, 3, requires_grad=True)  # cm
     rv = torch.zeros(K, 3, requires_grad=True)
     q = q_ref.clone().requires_grad_(True)
@@ -988,15 +996,18 @@ def _wrap_spec(
     return GraspSpec("wrap", normal, axis, depth=depth, fingers=fingers, **kw)
 
 
-def _press_spec(prim: Primitive, quat: torch.Tensor, world_normal: torch.Tensor, forward: torch.Tensor) -> GraspSpec:
-    """A press grasp on the side of a large object facing ``world_normal``, fingers towards world ``forward``."""
+def _press_spec(
+    prim: Primitive, quat: torch.Tensor, world_normal: torch.Tensor, forward: torch.Tensor, mode: str = "press"
+) -> GraspSpec:
+    """A ``press`` (fingertips) or ``flat`` (palm and finger pads) grasp on the side of a large object facing
+    ``world_normal``, fingers towards world ``forward``."""
     local = quat_apply(quat_conj(quat), world_normal)
     if prim.kind == "box":
         axes = torch.cat([torch.eye(3), -torch.eye(3)])
         normal = axes[int((axes @ local).argmax())]
     else:
         normal = torch.nn.functional.normalize(local - local[2] * torch.tensor([0.0, 0.0, 1.0]), dim=0)
-    return GraspSpec("press", normal, _best_axis(prim, quat, forward, normal))
+    return GraspSpec(mode, normal, _best_axis(prim, quat, forward, normal))
 
 
 def _approach(
@@ -1131,7 +1142,8 @@ def single_task(
 def bimanual_lift_task(
     gen: torch.Generator, seconds: float, shape: str
 ) -> tuple[list[HandPlan], list[ObjectPlan], str]:
-    """Both hands press a large object from its sides, lift it, turn it, put it down and let go."""
+    """Both hands hold a large object between their flat palms from its sides, lift it, turn it, put it down and
+    let go."""
     prim = sample_primitive(gen, shape, large=True)
     pos, quat = _rest_pose(prim, (_u(gen, -0.03, 0.03), _u(gen, 0.05, 0.12)), _u(gen, -0.3, 0.3))
     obj = ObjectPlan("object", prim, [0.0], [pos], [quat])
@@ -1141,7 +1153,7 @@ def bimanual_lift_task(
     _carry_keys(obj, times, _u(gen, 0.10, 0.15), place, _u(gen, -0.5, 0.5), tilt)
     plans = []
     for side, sx in (("right", 1.0), ("left", -1.0)):
-        spec = _press_spec(prim, quat, torch.tensor([sx, 0.0, 0.0]), torch.tensor([0.0, 1.0, 0.0]))
+        spec = _press_spec(prim, quat, torch.tensor([sx, 0.0, 0.0]), torch.tensor([0.0, 1.0, 0.0]), "flat")
         plans.append(_pick_place_plan(side, obj, spec, gen, times, _home(side, gen)))
     return plans, [obj], f"bimanual_lift: both hands lift a large {shape}, turn it, place it"
 

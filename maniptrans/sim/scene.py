@@ -107,7 +107,9 @@ def _add_hand(spec: mujoco.MjSpec, hand: Hand, side: str, emb: Embodiment, sim: 
         if g.contype == 0 and g.conaffinity == 0:  # a visual geom (vendor URDFs with meshes): leave it
             continue
         g.contype, g.conaffinity = bit, affinity
-        g.friction = [sim.friction.hand, g.friction[1], g.friction[2]]
+        g.friction = [sim.friction.hand, sim.friction.hand_torsional, g.friction[2]]
+        g.condim = sim.condim
+        _set_contact_softness(g, sim)
         g.group = 2  # rendered by default (groups 0-2)
         g.rgba = [0.85, 0.75, 0.62, 1.0] if side == "right" else [0.62, 0.72, 0.85, 1.0]
     for j in body.find_all(mujoco.mjtObj.mjOBJ_JOINT):
@@ -160,7 +162,7 @@ def _add_object(spec: mujoco.MjSpec, obj: RigidObject, pos, quat, sim: SimConfig
             userface=np.asarray(hull.faces, dtype=np.int32).ravel(),
             maxhullvert=sim.max_hull_vertices,
         )
-        body.add_geom(
+        geom = body.add_geom(
             name=mesh_name,
             type=mujoco.mjtGeom.mjGEOM_MESH,
             meshname=mesh_name,
@@ -171,6 +173,16 @@ def _add_object(spec: mujoco.MjSpec, obj: RigidObject, pos, quat, sim: SimConfig
             rgba=[0.35, 0.6, 0.35, 1.0],
             group=1,
         )
+        _set_contact_softness(geom, sim)
+
+
+def _set_contact_softness(geom, sim: SimConfig) -> None:
+    """``sim.contact_solref``/``contact_solimp`` on a hand or object geom (both sides of a contact get them, so
+    MuJoCo's mixing keeps the values)."""
+    if sim.contact_solref is not None:
+        geom.solref = [float(v) for v in sim.contact_solref]
+    if sim.contact_solimp is not None:
+        geom.solimp = [float(v) for v in sim.contact_solimp]
 
 
 def build_scene(
@@ -202,6 +214,8 @@ def build_scene(
     spec.option.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{sim.integrator.upper()}")
     spec.option.cone = getattr(mujoco.mjtCone, f"mjCONE_{sim.cone.upper()}")
     spec.option.iterations = sim.iterations
+    spec.option.impratio = sim.impratio
+    spec.option.noslip_iterations = sim.noslip_iterations
     spec.compiler.balanceinertia = True
     spec.worldbody.add_site(name=WORLD_SITE)
     spec.worldbody.add_light(name="top", pos=[0, 0, 1.5], dir=[0, 0, -1])
