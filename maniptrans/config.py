@@ -154,6 +154,8 @@ class FrictionConfig:
     hand: float = 3.0
     object: float = 2.0
     table: float = 1.05
+    # torsional friction (m) of hand geoms, used with ``sim.condim`` >= 4: about mu times the radius of a contact patch
+    hand_torsional: float = 0.005
 
 
 @dataclass
@@ -180,7 +182,16 @@ class SimConfig:
     substeps: int = 2
     integrator: str = "implicitfast"
     iterations: int = 20
-    cone: str = "pyramidal"
+    cone: str = "pyramidal"  # friction cone: pyramidal | elliptic (MuJoCo recommends elliptic for grasping)
+    impratio: float = 1.0  # frictional-to-normal constraint impedance ratio (> 1 with elliptic cones: less slip)
+    noslip_iterations: int = 0  # MuJoCo's post-solver no-slip iterations (0: off)
+    # hand contact dimensionality: 3 (sliding friction), 4 (+ torsional: a box held between two palms touches each
+    # at about one point, and without torsional friction it pivots about the line joining them), 6 (+ rolling)
+    condim: int = 3
+    # contact softness of hand-object and object-table contacts: solref (time constant s, damping ratio) and
+    # solimp (dmin, dmax, width m, midpoint, power); null keeps MuJoCo's defaults ([0.02, 1], [0.9, 0.95, 0.001, ...])
+    contact_solref: list[float] | None = None
+    contact_solimp: list[float] | None = None
     hand_gravity: bool = False
     hand_table_contact: bool = True
     table_size: list[float] = field(default_factory=lambda: [0.6, 0.8, 0.02])
@@ -250,6 +261,20 @@ class KeypointsDataConfig(DataConfig):
     scale: float = 1.0  # multiply coordinates to get metres
     key: str | None = None  # array key inside .npz/.pkl dicts (default: the only array, or 'joints')
     wrist_height: float = 0.15  # place tracks without global motion this high above the table (m)
+
+
+@dataclass
+class TracksDataConfig(DataConfig):
+    """Hand joint tracks plus object poses and meshes, without MANO (``maniptrans.data.loaders.tracks``)."""
+
+    name: str = "tracks"
+    order: str = "openpose"  # keypoint order: openpose | mediapipe (same) | mano (16 MANO joints + 5 tips)
+    fps: float = 30.0  # native rate, unless the file has an 'fps' key
+    up_axis: str = "z"  # the dataset's up axis: z, -z, y, -y, x, -x
+    unit_scale: float = 1.0  # multiply keypoints and translations to get metres (0.001 for mm)
+    mesh_scale: float | None = None  # multiply mesh vertices to get metres (default: unit_scale)
+    quat_order: str = "wxyz"  # component order of (T, 7) object poses: wxyz | xyzw
+    max_gap: int = 5  # invalid frames inside a clip: interpolate gaps up to this long, refuse longer ones
 
 
 @dataclass
@@ -627,6 +652,7 @@ class AppConfig:
 DATA_SCHEMAS = {
     "npz": NpzDataConfig,
     "keypoints": KeypointsDataConfig,
+    "tracks": TracksDataConfig,
     "oakink2": OakInk2DataConfig,
     "grab": GrabDataConfig,
     "arctic": ArcticDataConfig,

@@ -17,6 +17,7 @@ LOADERS: dict[str, Loader] = {}
 BUILTIN = {
     "npz": "maniptrans.data.loaders.npz",
     "keypoints": "maniptrans.data.loaders.keypoints",
+    "tracks": "maniptrans.data.loaders.tracks",
     "oakink2": "maniptrans.data.loaders.oakink2",
     "grab": "maniptrans.data.loaders.grab",
     "arctic": "maniptrans.data.loaders.arctic",
