@@ -45,16 +45,18 @@ def write_report(
         filter_alpha: the export's low-pass filter (REFERENCE.md section 10); None exports the raw rollouts.
 
     Returns:
-        ``{"rows": [...], "rows_all_rollouts": [...], "table_markdown": str, "files": {name: path}}``.
+        ``{"rows": [...], "rows_all_rollouts": [...], "episodes": [...], "table_markdown": str,
+        "files": {name: path}}`` (``episodes``: one :func:`episode_record` per rollout).
     """
     unknown = sorted(set(outputs) - set(OUTPUTS))
     if unknown:
         raise ValueError(f"stage.outputs: unknown {unknown}; expected any of {list(OUTPUTS)}")
-    rows, rows_all, rollouts = [], [], {}
+    rows, rows_all, rollouts, episodes = [], [], {}, []
     for name, (make_env, policy) in methods.items():
         method_rows, method_rollouts = evaluate_policy(make_env, policy, name, sequences=[seq])
         rows += method_rows
         rows_all.append(summarize([score(r) for r in method_rollouts], name, successful_only=False))
+        episodes += [episode_record(r) for r in method_rollouts]
         rollouts[name] = method_rollouts
     markdown = (
         "Errors over successful rollouts (the paper's convention):\n\n"
@@ -95,4 +97,27 @@ def write_report(
             files["training_curves"] = str(
                 plot_training_curves(run_dir / "tensorboard", run_dir / "training_curves.png")
             )
-    return {"rows": rows, "rows_all_rollouts": rows_all, "table_markdown": markdown, "files": files}
+    return {
+        "rows": rows,
+        "rows_all_rollouts": rows_all,
+        "episodes": episodes,
+        "table_markdown": markdown,
+        "files": files,
+    }
+
+
+def episode_record(rollout) -> dict:
+    """One rollout as plain values: method, success, errors, frames reached and what ended it (termination name
+    and frame; empty when it reached the end)."""
+    m = score(rollout)
+    return {
+        "method": rollout.method,
+        "sequence": rollout.sequence,
+        "bimanual": rollout.bimanual,
+        "success": bool(m.success),
+        "frames": int(rollout.num_frames),
+        "seq_len": int(rollout.seq_len),
+        "failure": rollout.failure,
+        "failure_frame": int(rollout.num_frames) if rollout.terminated else None,
+        **{k: float(getattr(m, k)) for k in ("E_r", "E_t", "E_j", "E_ft")},
+    }

@@ -63,3 +63,42 @@ def test_residual_sweep_over_the_learning_rate_on_shadow(tmp_path):
     assert all(Path(json.loads(r.read_text())["checkpoint"]).exists() for r in results)
     configs = sorted((r.parent / "resolved_config.yaml").read_text().split("\n  lr: ")[1].split()[0] for r in results)
     assert configs == ["0.0002", "0.0005"]
+
+
+def test_transfer_runs_on_a_30fps_two_hand_capture_clip_in_mm(tmp_path):
+    """``stage=transfer data=tracks`` on a capture-like clip: 30 fps, lost end frames, mm, off-centre open mesh."""
+    from omegaconf import OmegaConf
+
+    from maniptrans.config import DATA_SCHEMAS, project_root
+    from maniptrans.data.loaders import load_data
+    from maniptrans.data.realism import CaptureRealism, write_capture_clip
+
+    cfg = OmegaConf.merge(
+        OmegaConf.structured(DATA_SCHEMAS["npz"]),
+        {"path": str(project_root() / "datasets" / "samples"), "preprocess": {"wrist_shift": False}},
+    )
+    seq = next(s for s in load_data(cfg) if s.name == "bimanual_lift")
+    write_capture_clip(seq, tmp_path / "clips", CaptureRealism(invalid_kind="origin"))
+    run_dir = tmp_path / "transfer"
+    proc = run_app(
+        [
+            "data=tracks",
+            f"data.path={tmp_path / 'clips'}",
+            "data.unit_scale=0.001",
+            "stage.sequence=bimanual_lift",
+            "stage.total_frames=1024",
+            "stage.env.num_envs=8",
+            "stage.eval_initial=false",
+            "stage.outputs=[table]",
+            "logger.progress=false",
+            f"hydra.run.dir={run_dir}",
+        ],
+        cwd=tmp_path,
+        timeout=600,
+    )
+    assert "transfer of 'bimanual_lift' to inspire" in proc.stdout
+    result = json.loads((run_dir / "result.json").read_text())
+    episodes = result["report"]["episodes"]
+    assert {e["method"] for e in episodes} == {"maniptrans", "retarget_only"}
+    assert all(e["bimanual"] and 0 < e["frames"] <= e["seq_len"] for e in episodes)
+    assert all(e["failure"] == "" or e["failure_frame"] == e["frames"] for e in episodes)

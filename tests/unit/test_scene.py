@@ -57,3 +57,19 @@ def test_too_many_objects_rejected():
     box = RigidObject.from_mesh("b", make_mesh("box", [0.05, 0.05, 0.05]))
     with pytest.raises(ValueError, match="at most two objects"):
         build_scene(load_embodiment("mano"), ("right",), [box, box, box])
+
+
+def test_contact_model_settings_reach_the_compiled_model():
+    from maniptrans.config import SimConfig
+
+    sim = SimConfig(cone="elliptic", impratio=10.0, noslip_iterations=3, condim=4, contact_solref=[0.01, 1.0])
+    sim.friction.hand_torsional = 0.04
+    obj = RigidObject.from_mesh("object", make_mesh("box", [0.06, 0.06, 0.06]), mass=0.2)
+    scene = build_scene(load_embodiment("inspire"), ("right",), [obj], sim)
+    m = scene.model
+    assert m.opt.cone == 1 and m.opt.impratio == 10.0 and m.opt.noslip_iterations == 3
+    hand = [g for g in range(m.ngeom) if m.body_rootid[m.geom_bodyid[g]] == scene.hands["right"].root_body]
+    hand = [g for g in hand if m.geom_contype[g]]
+    assert hand and all(m.geom_condim[g] == 4 and m.geom_friction[g][1] == 0.04 for g in hand)
+    box = m.body_geomadr[scene.objects["object"].body]
+    assert list(m.geom_solref[box]) == [0.01, 1.0] and list(m.geom_solref[hand[0]]) == [0.01, 1.0]

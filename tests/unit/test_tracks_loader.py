@@ -13,8 +13,10 @@ from maniptrans.geometry import quat_to_matrix
 
 
 def samples(name):
-    cfg = OmegaConf.merge(OmegaConf.structured(DATA_SCHEMAS["npz"]), {
-        "path": str(project_root() / "datasets" / "samples"), "preprocess": {"wrist_shift": False}})
+    cfg = OmegaConf.merge(
+        OmegaConf.structured(DATA_SCHEMAS["npz"]),
+        {"path": str(project_root() / "datasets" / "samples"), "preprocess": {"wrist_shift": False}},
+    )
     return next(s for s in load_data(cfg) if s.name == name)
 
 
@@ -51,8 +53,8 @@ def test_table_at_zero_from_the_lowest_object_point_and_tips_off_the_skin(tmp_pa
     # through the full chain (60 fps, tip distances from the repaired mm mesh)
     seq = load_data(tracks_cfg(tmp_path / "clip", unit_scale=0.001))[0]
     assert seq.fps == 60.0
-    from maniptrans.data.objects import object_mesh
     from maniptrans.data.mano_model import lowest_point
+    from maniptrans.data.objects import object_mesh
 
     o = seq.objects["object"]
     v = np.asarray(object_mesh(o.mesh_path).vertices)

@@ -1,0 +1,205 @@
+"""A fixed transfer benchmark that tells methods apart: ManipTrans, Retarget-Only, RL-Only and Retarget+Residual on
+a versioned, seeded set of capture-like sequences (single-hand, bimanual on one large object, bimanual on two
+objects, handovers; 2-12 s).
+
+Each sequence is made by the project's synthetic generator, then written as a real-capture-like ``tracks`` clip by
+``maniptrans.data.realism`` (30 fps, lost end frames, mm units, an off-centre non-watertight mesh, fingertip
+keypoints off the skin, hand size varied) and run through the main job's pipeline as a user would:
+``python -m maniptrans stage=transfer data=tracks data.unit_scale=0.001 stage.sequence=<name>`` with the bundled
+imitators for a fixed frame budget (``stage.base=imitator`` ManipTrans, ``none`` RL-Only, ``retarget``
+Retarget+Residual; every transfer also rolls out Retarget-Only).
+
+The suite is resumable: each (sequence, method) run leaves ``<out>/runs/<sequence>/<method>/result.json`` and is
+skipped when rerun; jobs run one single-thread process per core (``--jobs``). The sequences are regenerated
+deterministically from :data:`SUITE` and checked against the digests in ``<out>/suite.json``: tuning cannot change
+them silently (bump :data:`SUITE_VERSION` when the list or the generator changes on purpose).
+
+Usage: python benchmarks/transfer_suite.py [--out outputs/transfer_suite] [--frames 400000] [--jobs 2]
+    [--only single_2s,...] [--methods maniptrans,rl_only,retarget_residual] [--embodiment inspire] [--table-only]
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+import time
+from collections import Counter
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SUITE_VERSION = 1
+#: name -> (task, seed, seconds, shapes): at least 4 single, 4 bimanual on one large object, 2 on two objects,
+#: 2 handovers, 2 s up to 12 s
+SUITE = {
+    "single_box_2s": ("single", 11, 2.0, ("box",)),
+    "single_cyl_4s": ("single", 12, 4.0, ("cylinder",)),
+    "single_sphere_6s": ("single", 13, 6.0, ("sphere",)),
+    "single_box_12s": ("single", 14, 12.0, ("box",)),
+    "bimanual_box_5s": ("bimanual_lift", 21, 5.0, ("box",)),
+    "bimanual_box_4s": ("bimanual_lift", 22, 4.0, ("box",)),
+    "bimanual_cyl_6s": ("bimanual_lift", 23, 6.0, ("cylinder",)),
+    "bimanual_box_12s": ("bimanual_lift", 24, 12.0, ("box",)),
+    "two_objects_4s": ("bimanual_two", 31, 4.0, ("box", "cylinder")),
+    "two_objects_8s": ("bimanual_two", 32, 8.0, ("box", "cylinder", "sphere")),
+    "handover_4s": ("handover", 41, 4.0, ("box",)),
+    "handover_8s": ("handover", 42, 8.0, ("cylinder",)),
+}
+METHODS = {"maniptrans": "imitator", "rl_only": "none", "retarget_residual": "retarget"}
+ROW_ORDER = ("maniptrans", "retarget_only", "rl_only", "retarget_residual")
+
+
+def make_clips(out: Path, names: list[str]) -> Path:
+    """Generate the suite's clips into ``out/clips`` (deterministic) and check them against ``out/suite.json``."""
+    sys.path.insert(0, str(ROOT))
+    from maniptrans.data.realism import CaptureRealism, write_capture_clip
+    from maniptrans.data.synthetic import hand_object_sequence, sequence_generator
+
+    clips = out / "clips"
+    manifest_file = out / "suite.json"
+    manifest = json.loads(manifest_file.read_text()) if manifest_file.is_file() else {"version": SUITE_VERSION}
+    if manifest["version"] != SUITE_VERSION:
+        raise SystemExit(f"{manifest_file}: suite version {manifest['version']}, this script is {SUITE_VERSION}")
+    digests = manifest.setdefault("digests", {})
+    for name in names:
+        task, seed, seconds, shapes = SUITE[name]
+        path = clips / f"{name}.npz"
+        if not path.is_file():
+            seq, _ = hand_object_sequence(task, sequence_generator(seed, 0), seconds, shapes=shapes, name=name)
+            realism = CaptureRealism(seed=seed, hand_scale=0.9 + 0.2 * ((seed * 7919) % 100) / 100)
+            write_capture_clip(seq, clips, realism)
+        digest = hashlib.sha1(path.read_bytes()).hexdigest()
+        if digests.setdefault(name, digest) != digest:
+            raise SystemExit(
+                f"{path}: the clip differs from the one the suite recorded (generator changed?); bump SUITE_VERSION"
+            )
+    tmp = manifest_file.with_name(f"suite.{os.getpid()}.tmp")
+    tmp.write_text(json.dumps(manifest, indent=1))
+    tmp.replace(manifest_file)
+    return clips
+
+
+def run_one(clips: Path, out: Path, name: str, method: str, args) -> dict | None:
+    """Train and evaluate one method on one sequence (skipped when its result exists)."""
+    run_dir = out / "runs" / name / method
+    result_file = run_dir / "result.json"
+    if result_file.is_file():
+        return json.loads(result_file.read_text())
+    cmd = [
+        sys.executable,
+        "-m",
+        "maniptrans",
+        "stage=transfer",
+        f"embodiment={args.embodiment}",
+        "data=tracks",
+        f"data.path={clips}",
+        "data.unit_scale=0.001",
+        f"stage.sequence={name}",
+        f"stage.base={METHODS[method]}",
+        f"stage.total_frames={args.frames}",
+        "stage.outputs=[table]",
+        "sim.threads=1",
+        "logger.progress=false",
+        f"hydra.run.dir={run_dir}",
+        *args.overrides,
+    ]
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "HYDRA_FULL_ERROR": "1"}
+    t = time.perf_counter()
+    proc = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True)
+    wall = time.perf_counter() - t
+    run_dir.mkdir(parents=True, exist_ok=True)
+    (run_dir / "stdout.log").write_text(proc.stdout + proc.stderr)
+    if proc.returncode != 0 or not result_file.is_file():
+        print(f"  {name}/{method}: failed (exit {proc.returncode}); see {run_dir / 'stdout.log'}", flush=True)
+        return None
+    result = json.loads(result_file.read_text())
+    result["suite_wall_s"] = wall
+    tmp = result_file.with_name(f"result.{os.getpid()}.tmp")
+    tmp.write_text(json.dumps(result))
+    tmp.replace(result_file)
+    print(f"  {name}/{method}: done in {wall:.0f} s", flush=True)
+    return result
+
+
+def _mean(values: list[float]) -> float:
+    values = [v for v in values if v is not None and math.isfinite(v)]
+    return sum(values) / len(values) if values else math.nan
+
+
+def table(out: Path, names: list[str]) -> str:
+    """The summary table (one row per method) from every finished run under ``out/runs``."""
+    episodes: dict[str, list[dict]] = {m: [] for m in ROW_ORDER}
+    walls: dict[str, list[float]] = {m: [] for m in ROW_ORDER}
+    for name in names:
+        for method in METHODS:
+            f = out / "runs" / name / method / "result.json"
+            if not f.is_file():
+                continue
+            r = json.loads(f.read_text())
+            for ep in r["report"].get("episodes", []):
+                key = ep["method"] if ep["method"] == "retarget_only" else method
+                if key == "retarget_only" and method != "maniptrans":
+                    continue  # Retarget-Only once per sequence (every transfer rolls it out)
+                episodes[key].append(ep)
+            walls[method].append(r.get("suite_wall_s", r.get("wall_s", math.nan)))
+    lines = [
+        f"transfer suite v{SUITE_VERSION}: {len(names)} sequences",
+        "",
+        "| method | SR single (%) | SR bimanual (%) | E_r (deg) | E_t (cm) | E_j (cm) | E_ft (cm) | done | "
+        "failures (termination@frame) | median wall (s) |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---|---:|",
+    ]
+    for method in ROW_ORDER:
+        eps = episodes[method]
+        single = [e for e in eps if not e["bimanual"]]
+        bi = [e for e in eps if e["bimanual"]]
+        ok = [e for e in eps if e["success"]]
+
+        def sr(group):
+            return f"{100 * sum(e['success'] for e in group) / len(group):.0f}" if group else "-"
+
+        fails = Counter(f"{e['failure']}@{e['failure_frame']}/{e['seq_len']}" for e in eps if e["failure"])
+        errs = [f"{_mean([e[k] for e in ok]):.2f}" if ok else "-" for k in ("E_r", "E_t", "E_j", "E_ft")]
+        wall = walls.get(method) or []
+        med = f"{statistics.median(wall):.0f}" if wall else "-"
+        fail_text = ", ".join(f"{k}" + (f" x{v}" if v > 1 else "") for k, v in fails.most_common(6)) or "-"
+        lines.append(f"| {method} | {sr(single)} | {sr(bi)} | {' | '.join(errs)} | {len(eps)} | {fail_text} | {med} |")
+    lines.append("")
+    lines.append("Errors over successful rollouts (paper criteria); Retarget-Only's wall time is in every transfer's.")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", type=Path, default=ROOT / "outputs" / "transfer_suite")
+    ap.add_argument("--frames", type=int, default=400_000, help="training frames per (sequence, method)")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel single-thread runs")
+    ap.add_argument("--only", default="", help="comma-separated sequence names (default: all)")
+    ap.add_argument("--methods", default=",".join(METHODS))
+    ap.add_argument("--embodiment", default="inspire")
+    ap.add_argument("--table-only", action="store_true", help="print the table of the finished runs")
+    ap.add_argument("overrides", nargs="*", help="extra Hydra overrides for every run (e.g. sim.impratio=10)")
+    args = ap.parse_args()
+    names = [n for n in args.only.split(",") if n] or list(SUITE)
+    unknown = [n for n in names if n not in SUITE]
+    if unknown:
+        raise SystemExit(f"unknown sequences {unknown}; the suite has {list(SUITE)}")
+    methods = [m for m in args.methods.split(",") if m]
+    args.out.mkdir(parents=True, exist_ok=True)
+    if not args.table_only:
+        clips = make_clips(args.out, names)
+        jobs = [(n, m) for n in names for m in methods]
+        print(f"transfer suite v{SUITE_VERSION}: {len(jobs)} runs, {args.jobs} at a time, {args.frames} frames each")
+        with ThreadPoolExecutor(args.jobs) as pool:
+            list(pool.map(lambda job: run_one(clips, args.out, *job, args), jobs))
+    print(table(args.out, names))
+
+
+if __name__ == "__main__":
+    main()
