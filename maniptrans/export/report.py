@@ -55,8 +55,9 @@ def write_report(
     for name, (make_env, policy) in methods.items():
         method_rows, method_rollouts = evaluate_policy(make_env, policy, name, sequences=[seq])
         rows += method_rows
-        rows_all.append(summarize([score(r) for r in method_rollouts], name, successful_only=False))
-        episodes += [episode_record(r) for r in method_rollouts]
+        metrics = [score(r) for r in method_rollouts]
+        rows_all.append(summarize(metrics, name, successful_only=False))
+        episodes += [episode_record(r, m) for r, m in zip(method_rollouts, metrics, strict=True)]
         rollouts[name] = method_rollouts
     markdown = (
         "Errors over successful rollouts (the paper's convention):\n\n"
@@ -106,10 +107,9 @@ def write_report(
     }
 
 
-def episode_record(rollout) -> dict:
-    """One rollout as plain values: method, success, errors, frames reached and what ended it (termination name
-    and frame; empty when it reached the end)."""
-    m = score(rollout)
+def episode_record(rollout, m) -> dict:
+    """One rollout and its :class:`~maniptrans.eval.metrics.RolloutMetrics` ``m`` as plain values: method, success,
+    errors, frames reached and what ended it (termination name and frame; empty when it reached the end)."""
     return {
         "method": rollout.method,
         "sequence": rollout.sequence,

@@ -23,9 +23,11 @@ from __future__ import annotations
 
 import hashlib
 import logging
+import os
 from pathlib import Path
 
 import numpy as np
+import torch
 import trimesh
 
 from maniptrans.config import TracksDataConfig
@@ -34,7 +36,9 @@ from maniptrans.data.loaders.files import select_files
 from maniptrans.data.loaders.keypoints import ORDERS
 from maniptrans.data.mano_model import RawHand, RawObject, build_sequence, lowest_point, rotate_world, up_rotation
 from maniptrans.data.objects import cache_dir
+from maniptrans.data.preprocess import wrist_frame_from_keypoints
 from maniptrans.data.schema import Sequence
+from maniptrans.geometry import quat_to_matrix
 
 log = logging.getLogger(__name__)
 
@@ -150,7 +154,7 @@ def metre_mesh(mesh_file: Path, scale: float) -> Path:
         raise TrackError(f"{mesh_file}: is not a triangle mesh (no faces)")
     mesh.vertices = np.asarray(mesh.vertices) * scale
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f"{out.stem}.{key}.{id(mesh)}.tmp.obj")
+    tmp = out.with_name(f"{out.stem}.{os.getpid()}.tmp.obj")
     mesh.export(tmp)
     tmp.replace(out)
     return out
@@ -252,11 +256,6 @@ def load_track_file(path: str | Path, cfg: TracksDataConfig) -> Sequence:
         else:
             rot = None
         if rot is None:  # estimated from the palm (after gap filling)
-            import torch
-
-            from maniptrans.data.preprocess import wrist_frame_from_keypoints
-            from maniptrans.geometry import quat_to_matrix
-
             rot = quat_to_matrix(wrist_frame_from_keypoints(torch.as_tensor(j, dtype=torch.float64), side)).numpy()
         hands.append(RawHand(side, j, rot))
 
@@ -283,8 +282,6 @@ def load_track_file(path: str | Path, cfg: TracksDataConfig) -> Sequence:
             )
         objects.append(RawObject(name, pos * cfg.unit_scale, rot, str(mesh_path)))
         meshes.append(vertices)
-        if f"{name}_mass" in z:
-            objects[-1].mass = float(z[f"{name}_mass"])
 
     rotate_world(up_rotation(cfg.up_axis), hands, objects)
     if objects:
@@ -294,10 +291,9 @@ def load_track_file(path: str | Path, cfg: TracksDataConfig) -> Sequence:
     seq = build_sequence(
         hands, objects, fps, table_z, name=path.stem, source=f"tracks:{path}", description=f"tracks clip {path.name}"
     )
-    for o in objects:
-        mass = getattr(o, "mass", None)
-        if mass is not None:
-            seq.objects[o.name].mass = mass
+    for name in names:
+        if f"{name}_mass" in z:
+            seq.objects[name].mass = float(z[f"{name}_mass"])
     return seq
 
 
