@@ -354,6 +354,9 @@ class TerminationConfig:
     object_rot_deg: float = 30.0  # deg, same scaling
     contact_ref_distance: float = 0.005  # m: a reference fingertip this close to the object is a firm grasp
     contact_frames: int = 3  # frames without contact force before a contact failure
+    # what must touch the object while a reference fingertip is on it: "fingers" (the paper: that finger's contact
+    # body) or "hand" (any body of that hand, palm included: flat-hand holds of large objects rest on the palms)
+    contact_scope: str = "fingers"
     max_wrist_vel: float = 100.0
     max_wrist_ang_vel: float = 200.0
     max_joint_vel: float = 100.0  # mean over joints

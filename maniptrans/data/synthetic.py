@@ -671,8 +671,8 @@ def _grasp_objective(
     tip_pos = kp[:, list(TIPS)]
     if goal.dim() == 2:
         cost = cost + pull * (((tip_pos[:, mask] - goal[mask]) * 100.0) ** 2).sum((-1, -2))
-    else:  # press: the tips centre on the face; flat: the whole hand does, so that the grip spans the centre
-        centre = kp[:, 1:].mean(1) if spec.mode == "flat" else tip_pos.mean(1)
+    else:  # press: the tips centre on the face; flat: the palm does, so that the grip spans the centre of mass
+        centre = kp[:, list(PALM)].mean(1) if spec.mode == "flat" else tip_pos.mean(1)
         cost = cost + pull * (((centre - goal) * 100.0) ** 2).sum(-1)
     if spec.mode == "flat":  # palm and finger joints at skin depth: pressed onto the face, not hovering
         skin = _point_margins() * 100.0
@@ -750,7 +750,7 @@ def _solve_grasp(side, prim, obj_pos, obj_quat, spec, gen, candidates, iters) ->
     R_init = rotvec_matrix(jitter) @ R0
     # place the wrist so that the reference pose's contacting tips centre on the contacts
     kp0 = mano_keypoints(side, q_ref, torch.zeros(K, 3), torch.eye(3).expand(K, 3, 3))
-    anchor = kp0[:, 1:].mean(1) if spec.mode == "flat" else kp0[:, list(TIPS)][:, mask].mean(1)
+    anchor = kp0[:, list(PALM)].mean(1) if spec.mode == "flat" else kp0[:, list(TIPS)][:, mask].mean(1)
     pos_init = centre - (R_init @ anchor[..., None]).squeeze(-1)
     dp = torch.zeros(K, 3, requires_grad=True)  # cm
     rv = torch.zeros(K, 3, requires_grad=True)

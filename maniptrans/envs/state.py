@@ -43,6 +43,7 @@ class SimState:
     obj_ang_vel: torch.Tensor | None = None  # (N, K, 3)
     obj_com: torch.Tensor | None = None  # (N, K, 3) centre of mass (world)
     obj_mass: torch.Tensor | None = None  # (K,)
+    hand_contacts: torch.Tensor | None = None  # (N, H) contact points between each whole hand and the objects
     #: values derived from this state that several terms share (see :mod:`maniptrans.envs.errors`)
     derived: dict = field(default_factory=dict, repr=False, compare=False)
 
@@ -110,6 +111,7 @@ class StateReader:
         self.qpos_joints = torch.tensor(np.stack([h.qpos_joints for h in hands]))  # (H, n)
         self.contact_sensors = torch.tensor(np.stack([h.contact_sensors for h in hands]))  # (H, 5, K)
         self.contact_cols = (self.contact_sensors[..., None] + torch.arange(1, 4)).flatten()  # (H 5 K 3,) forces
+        self.hand_found_cols = torch.tensor(np.stack([h.hand_contact_sensors for h in hands])).flatten()  # (H K,)
         gear = torch.as_tensor(m.actuator_gear)[self.wrist_act]  # (H, 6, 6): each motor's wrench direction
         self.force_gear = gear[:, :3, :3].diagonal(dim1=-2, dim2=-1).to(TERM_DTYPE)  # (H, 3) N per unit command
         self.torque_gear = gear[:, 3:, 3:6].diagonal(dim1=-2, dim2=-1).to(TERM_DTYPE)  # (H, 3) N m per unit cmd
@@ -167,4 +169,5 @@ class StateReader:
             state.obj_ang_vel = ang[:, H:]
             state.obj_com = gather(b.xipos, self.obj_body)
             state.obj_mass = self.obj_mass
+            state.hand_contacts = gather(b.sensordata, self.hand_found_cols).view(N, H, K).sum(-1)
         return state

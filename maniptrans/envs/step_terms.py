@@ -31,6 +31,7 @@ from maniptrans.envs.terminations import TerminationParams
 log = logging.getLogger(__name__)
 
 STATE_FIELDS = tuple(f.name for f in dataclasses.fields(SimState) if f.name != "derived")
+CONTACT_SCOPES = ("fingers", "hand")
 
 
 def observation_groups(task: Task, s: SimState, next_ref: dict, ctx: ObsContext) -> list[torch.Tensor]:
@@ -81,6 +82,11 @@ class StepTerms:
         has_objects: bool,
         compile: bool = False,
     ):
+        if termination_cfg.contact_scope not in CONTACT_SCOPES:
+            raise ValueError(
+                f"stage.env.terminations.contact_scope: expected one of {CONTACT_SCOPES}, got "
+                f"{termination_cfg.contact_scope!r}"
+            )
         self.task, self.unpack, self.reward_params = task, unpack, reward_params
         self.group_threshold, self.termination_cfg = group_threshold, termination_cfg
         self.obs_ctx, self.has_objects = obs_ctx, has_objects
@@ -115,6 +121,8 @@ class StepTerms:
         ref, next_ref = self.unpack(ref_rows), self.unpack(next_rows)
         terms = reward_terms(self.task, s, ref, self.reward_params)
         touching = contact_magnitudes(s) > 1e-6
+        if self.termination_cfg.contact_scope == "hand" and s.hand_contacts is not None:
+            touching = touching | (s.hand_contacts > 0)[..., None]  # any body of the hand, palm included
         no_contact = torch.where(touching, torch.zeros_like(no_contact), no_contact + 1)
         p = TerminationParams(scale, self.group_threshold, self.reward_params, self.termination_cfg, no_contact)
         failures = torch.stack([fn(s, ref, p) for fn in self.task.terminations.values()], -1)

@@ -48,7 +48,7 @@ def object_failure(s: SimState, ref: dict, p: TerminationParams) -> torch.Tensor
 
 def contact_failure(s: SimState, ref: dict, p: TerminationParams) -> torch.Tensor:
     """A firm reference grasp (fingertip within 5 mm of the object) while the robot's contact body has felt no
-    force for the last 3 frames.
+    force for the last 3 frames (with ``contact_scope: hand``: while no body of that hand has touched the object).
     """
     firm = ref["tip_dist"] < p.cfg.contact_ref_distance  # (N, H, 5)
     lost = p.no_contact_frames >= p.cfg.contact_frames

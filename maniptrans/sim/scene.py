@@ -52,6 +52,7 @@ class HandIndex:
     point_sites: np.ndarray  # (P,) site ids of the keypoint map's body points (MuJoCo computes their positions)
     tip_sites: np.ndarray  # (5,) site ids of the fingertip points (thumb..pinky)
     contact_sensors: np.ndarray  # (5, n_objects) sensordata addresses of [found, fx, fy, fz] per (body, object)
+    hand_contact_sensors: np.ndarray  # (n_objects,) the same for the whole hand (every body, palm included)
 
 
 @dataclass
@@ -260,18 +261,24 @@ def build_scene(
     return scene
 
 
-def _contact_sensor_name(side: str, i: int, obj: str) -> str:
+def _contact_sensor_name(side: str, i: int | str, obj: str) -> str:
     return f"{side}/contact{i}/{obj}"
 
 
 def _add_contact_sensors(spec: mujoco.MjSpec, hand: Hand, side: str, emb: Embodiment, objects: list[str]) -> None:
-    """One MuJoCo contact sensor per (contact body, object): found count + net force (``reduce=netforce``)."""
+    """One MuJoCo contact sensor per (contact body, object): found count + net force (``reduce=netforce``); and one per
+    object for the whole hand (its root body's subtree)."""
     for i, body in enumerate(emb.cfg.contact_bodies):
         for obj in objects:
             sensor = spec.add_sensor(name=_contact_sensor_name(side, i, obj), type=mujoco.mjtSensor.mjSENS_CONTACT)
             sensor.objtype, sensor.objname = mujoco.mjtObj.mjOBJ_BODY, f"{side}/{hand.name(body)}"
             sensor.reftype, sensor.refname = mujoco.mjtObj.mjOBJ_BODY, obj
             sensor.intprm = [3, 3, 1]  # data = found | force, reduce = netforce, num = 1
+    for obj in objects:  # the whole hand: the subtree of its root body
+        sensor = spec.add_sensor(name=_contact_sensor_name(side, "_hand", obj), type=mujoco.mjtSensor.mjSENS_CONTACT)
+        sensor.objtype, sensor.objname = mujoco.mjtObj.mjOBJ_XBODY, f"{side}/{hand.root_body}"
+        sensor.reftype, sensor.refname = mujoco.mjtObj.mjOBJ_BODY, obj
+        sensor.intprm = [3, 3, 1]
 
 
 def _index_hand(model: mujoco.MjModel, emb: Embodiment, side: str, objects: list[str]) -> HandIndex:
@@ -304,6 +311,9 @@ def _index_hand(model: mujoco.MjModel, emb: Embodiment, side: str, objects: list
             ],
             dtype=np.int64,
         ).reshape(len(emb.cfg.contact_bodies), len(objects)),
+        hand_contact_sensors=np.array(
+            [model.sensor(_contact_sensor_name(side, "_hand", o)).adr[0] for o in objects], dtype=np.int64
+        ),
         point_sites=np.array([model.site(n).id for n in point_names], dtype=np.int64),
         tip_sites=np.array([model.site(n).id for n in tip_names], dtype=np.int64),
     )

@@ -55,3 +55,40 @@ def test_the_curriculum_scale_sets_the_hand_failure_threshold():
     hand = list(env.task.terminations).index("hand")
     tight, loose = env.step_terms(*args, 1e-3)[1][:, hand], env.step_terms(*args, 100.0)[1][:, hand]
     assert tight.all() and not loose.any()
+
+
+def test_hand_contact_scope_counts_a_touching_palm_for_every_finger():
+    env = moving_env(compile=False)
+    s = env.state
+    s.contact_force = torch.zeros_like(s.contact_force)  # no contact body touches
+    s.hand_contacts = torch.tensor([[0.0, 0.0], [2.0, 0.0], [0.0, 1.0], [3.0, 4.0]])  # the palms do, in some envs
+    args = (env._current_rows(), env._next_rows(), torch.full_like(env.no_contact, 2), env.obs_ctx.gravity, 0.8)
+    assert (env.step_terms(s, *args)[3] == 3).all()  # the paper's scope: every finger lost contact
+    env.step_terms.termination_cfg.contact_scope = "hand"
+    lost = env.step_terms(s, *args)[3]  # (N, H, 5)
+    assert lost[:, :, 0].tolist() == [[3, 3], [0, 3], [3, 0], [0, 0]]
+    assert (lost == lost[..., :1]).all()
+
+
+def test_the_whole_hand_contact_sensor_sees_the_palm():
+    """On the bundled bimanual box hold the palms carry the box: the whole-hand sensor counts contacts there."""
+    from omegaconf import OmegaConf
+
+    from maniptrans.config import DATA_SCHEMAS, project_root
+    from maniptrans.data.loaders import load_data
+    from maniptrans.eval.baselines import RetargetOnlyPolicy
+
+    cfg = OmegaConf.merge(
+        OmegaConf.structured(DATA_SCHEMAS["npz"]), {"path": str(project_root() / "datasets" / "samples")}
+    )
+    seq = next(s for s in load_data(cfg) if s.name == "bimanual_lift")
+    env_cfg = EnvConfig(task="residual", num_envs=1, training=False, check_after=10_000)
+    env = TrackingEnv(load_embodiment("inspire"), [seq], env_cfg, SimConfig(), seq.sides)
+    policy, td = RetargetOnlyPolicy(env), env.reset()
+    touching = []
+    for _ in range(90):
+        td = env.step(policy(td))["next"]
+        touching.append(env.state.hand_contacts[0].clone())
+    touching = torch.stack(touching)  # (90, 2)
+    assert (touching[:40] == 0).all()  # approaching: nothing touches
+    assert (touching[80:] > 0).all()  # holding: both hands touch
