@@ -6,15 +6,16 @@ Each sequence is made by the project's synthetic generator, then written as a re
 ``maniptrans.data.realism`` (30 fps, lost end frames, mm units, an off-centre non-watertight mesh, fingertip
 keypoints off the skin, hand size varied) and run through the main job's pipeline as a user would:
 ``python -m maniptrans stage=transfer data=tracks data.unit_scale=0.001 stage.sequence=<name>`` with the bundled
-imitators for a fixed frame budget (``stage.base=imitator`` ManipTrans, ``none`` RL-Only, ``retarget``
-Retarget+Residual; every transfer also rolls out Retarget-Only).
+imitators for a fixed frame budget, stopping at the first successful deterministic rollout
+(``stage.base=imitator`` ManipTrans, ``none`` RL-Only, ``retarget`` Retarget+Residual; every transfer also rolls
+out Retarget-Only).
 
 The suite is resumable: each (sequence, method) run leaves ``<out>/runs/<sequence>/<method>/result.json`` and is
 skipped when rerun; jobs run one single-thread process per core (``--jobs``). The sequences are regenerated
 deterministically from :data:`SUITE` and checked against the digests in ``<out>/suite.json``: tuning cannot change
 them silently (bump :data:`SUITE_VERSION` when the list or the generator changes on purpose).
 
-Usage: python benchmarks/transfer_suite.py [--out outputs/transfer_suite] [--frames 400000] [--jobs 2]
+Usage: python benchmarks/transfer_suite.py [--out outputs/transfer_suite] [--frames 500000] [--jobs 2]
     [--only single_2s,...] [--methods maniptrans,rl_only,retarget_residual] [--embodiment inspire] [--table-only]
 """
 
@@ -103,6 +104,7 @@ def run_one(clips: Path, out: Path, name: str, method: str, args) -> dict | None
         f"stage.sequence={name}",
         f"stage.base={METHODS[method]}",
         f"stage.total_frames={args.frames}",
+        "stage.stop_on_success=true",  # wall time and frames to the first successful deterministic rollout
         "stage.outputs=[table]",
         "sim.threads=1",
         "logger.progress=false",
@@ -136,6 +138,7 @@ def table(out: Path, names: list[str]) -> str:
     """The summary table (one row per method) from every finished run under ``out/runs``."""
     episodes: dict[str, list[dict]] = {m: [] for m in ROW_ORDER}
     walls: dict[str, list[float]] = {m: [] for m in ROW_ORDER}
+    to_success: dict[str, list[int]] = {m: [] for m in ROW_ORDER}
     for name in names:
         for method in METHODS:
             f = out / "runs" / name / method / "result.json"
@@ -148,12 +151,14 @@ def table(out: Path, names: list[str]) -> str:
                     continue  # Retarget-Only once per sequence (every transfer rolls it out)
                 episodes[key].append(ep)
             walls[method].append(r.get("suite_wall_s", r.get("wall_s", math.nan)))
+            if r.get("first_success"):
+                to_success[method].append(r["first_success"]["frames"])
     lines = [
         f"transfer suite v{SUITE_VERSION}: {len(names)} sequences",
         "",
         "| method | SR single (%) | SR bimanual (%) | E_r (deg) | E_t (cm) | E_j (cm) | E_ft (cm) | done | "
-        "failures (termination@frame) | median wall (s) |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---|---:|",
+        "failures (termination@frame/length) | median wall (s) | median frames to success |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|",
     ]
     for method in ROW_ORDER:
         eps = episodes[method]
@@ -169,7 +174,11 @@ def table(out: Path, names: list[str]) -> str:
         wall = walls.get(method) or []
         med = f"{statistics.median(wall):.0f}" if wall else "-"
         fail_text = ", ".join(f"{k}" + (f" x{v}" if v > 1 else "") for k, v in fails.most_common(6)) or "-"
-        lines.append(f"| {method} | {sr(single)} | {sr(bi)} | {' | '.join(errs)} | {len(eps)} | {fail_text} | {med} |")
+        hits = to_success.get(method) or []
+        frames = f"{statistics.median(hits) / 1e3:.0f}k" if hits else "-"
+        lines.append(
+            f"| {method} | {sr(single)} | {sr(bi)} | {' | '.join(errs)} | {len(eps)} | {fail_text} | {med} | {frames} |"
+        )
     lines.append("")
     lines.append("Errors over successful rollouts (paper criteria); Retarget-Only's wall time is in every transfer's.")
     return "\n".join(lines)
@@ -178,7 +187,7 @@ def table(out: Path, names: list[str]) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", type=Path, default=ROOT / "outputs" / "transfer_suite")
-    ap.add_argument("--frames", type=int, default=400_000, help="training frames per (sequence, method)")
+    ap.add_argument("--frames", type=int, default=500_000, help="training frame budget per (sequence, method)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel single-thread runs")
     ap.add_argument("--only", default="", help="comma-separated sequence names (default: all)")
     ap.add_argument("--methods", default=",".join(METHODS))

@@ -19,3 +19,7 @@ env:
   num_envs: 128
   curriculum:
     threshold_frames: 3200
+  # any body of a hand touching the object counts for the contact termination (the paper's 'fingers' needs each
+  # firm finger's own contact body): flat-hand holds rest on the palms; measured in the README's contact section
+  terminations:
+    contact_scope: hand
