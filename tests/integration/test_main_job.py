@@ -4,6 +4,7 @@ import json
 from pathlib import Path
 
 import h5py
+import pytest
 
 from tests.integration.test_cli import run_app
 
@@ -102,3 +103,26 @@ def test_transfer_runs_on_a_30fps_two_hand_capture_clip_in_mm(tmp_path):
     assert {e["method"] for e in episodes} == {"maniptrans", "retarget_only"}
     assert all(e["bimanual"] and 0 < e["frames"] <= e["seq_len"] for e in episodes)
     assert all(e["failure"] == "" or e["failure_frame"] == e["frames"] for e in episodes)
+
+
+@pytest.mark.slow
+def test_bundled_bimanual_lift_succeeds_on_a_deterministic_rollout(tmp_path):
+    """The main job on the bundled two-hand box lift (seed 0, stage defaults; about 5 minutes on 2 cores): the
+    trained policy rolls out the whole sequence within the paper's thresholds, Retarget-Only does not."""
+    run_dir = tmp_path / "transfer"
+    run_app(
+        [
+            "stage.sequence=bimanual_lift",
+            "stage.total_frames=1200000",
+            "stage.stop_on_success=true",
+            "stage.outputs=[table]",
+            "logger.progress=false",
+            f"hydra.run.dir={run_dir}",
+        ],
+        cwd=tmp_path,
+        timeout=1800,
+    )
+    episodes = {e["method"]: e for e in json.loads((run_dir / "result.json").read_text())["report"]["episodes"]}
+    assert episodes["maniptrans"]["success"] and episodes["maniptrans"]["frames"] == episodes["maniptrans"]["seq_len"]
+    assert episodes["maniptrans"]["E_t"] < 1.0 and episodes["maniptrans"]["E_r"] < 15.0
+    assert not episodes["retarget_only"]["success"]
