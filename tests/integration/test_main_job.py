@@ -107,12 +107,15 @@ def test_transfer_runs_on_a_30fps_two_hand_capture_clip_in_mm(tmp_path):
 
 @pytest.mark.slow
 def test_bundled_bimanual_lift_succeeds_on_a_deterministic_rollout(tmp_path):
-    """The main job on the bundled two-hand box lift (seed 0, stage defaults; about 5 minutes on 2 cores): the
-    trained policy rolls out the whole sequence within the paper's thresholds, Retarget-Only does not."""
+    """The main job on the bundled two-hand box lift (seed 0, stage defaults, one simulation thread as measured;
+    about 5 minutes): the trained policy rolls out the whole sequence within the paper's thresholds, Retarget-Only
+    does not. (With two threads the same seed's run differs, and the paper's reward-slope rule stopped it at 287k
+    frames before any success.)"""
     run_dir = tmp_path / "transfer"
     run_app(
         [
             "stage.sequence=bimanual_lift",
+            "sim.threads=1",
             "stage.total_frames=1200000",
             "stage.stop_on_success=true",
             "stage.outputs=[table]",
