@@ -231,6 +231,13 @@ class PreprocessConfig:
     keypoint_noise: float = 0.0  # sigma (m) of Gaussian noise on hand keypoints (robustness study)
     noise_seed: int = 0
     tip_distances: bool = True  # fingertip-to-object-surface distances per frame (needs the object meshes)
+    # press fingertip keypoints in contact onto the object (a departure from the paper, off by default): capture
+    # keypoints are joint centres 4-10 mm off the skin, so a hand that tracks them never squeezes. A tip closer
+    # than ``press_range`` (m) moves towards the surface point nearest to it, fully at ``press_full`` (m) and
+    # closer, to ``press_depth`` (m) inside the surface; 0 turns it off
+    press_depth: float = 0.0
+    press_range: float = 0.02
+    press_full: float = 0.012
 
 
 @dataclass

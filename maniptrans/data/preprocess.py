@@ -323,11 +323,63 @@ def tip_object_distances(seq: Sequence, meshes: dict[str, object]) -> Sequence:
     return seq
 
 
+def press_tips(
+    seq: Sequence, meshes: dict[str, object], depth: float, reach: float = 0.02, full: float = 0.012
+) -> Sequence:
+    """Move fingertip keypoints near an object onto it, ``depth`` (m) inside its surface; velocities follow.
+
+    Capture keypoints are joint centres: in a firm grasp the fingertip keypoints sit several mm off the object, so
+    a robot hand that tracks them exactly never squeezes. A tip whose distance ``d`` to the nearest object is
+    below ``reach`` moves by ``w (target - tip)`` towards ``target`` = the nearest surface point minus ``depth``
+    along that face's outward normal, with ``w`` rising linearly from 0 at ``reach`` to 1 at ``full`` and closer
+    (also inside the object, so penetrating tips move out to ``depth``). The tip distances are recomputed.
+
+    Args:
+        seq: the sequence; its ``tip_object_dist`` must be filled (:func:`tip_object_distances`).
+        meshes: ``{object name: trimesh.Trimesh}`` in each object's frame.
+        depth: m inside the surface; ``<= 0`` returns ``seq`` unchanged.
+        reach: m: tips farther than this are left alone.
+        full: m: tips this close or closer are fully pressed (``< reach``).
+    """
+    import trimesh
+
+    if depth <= 0 or not seq.object_names:
+        return seq
+    if not 0 <= full < reach:
+        raise ValueError(f"press_full must be in [0, press_range): got {full} and {reach}")
+    hands = {}
+    for side in seq.sides:
+        h = seq.hands[side]
+        joints = h.joints.clone()
+        tips = joints[:, TIPS]  # (T, 5, 3)
+        w = ((reach - h.tip_object_dist) / (reach - full)).clamp(0, 1)  # (T, 5); inf distance -> 0
+        best = torch.full(tips.shape[:2], math.inf)
+        target = tips.clone()
+        for name in seq.object_names:
+            o = seq.objects[name]
+            mesh = meshes[name] if meshes[name].is_watertight else meshes[name].convex_hull  # as signed_distance
+            R = quat_to_matrix(o.quat)  # (T, 3, 3)
+            local = torch.einsum("tji,tkj->tki", R, tips - o.pos[:, None])  # R^T (p - pos)
+            closest, dist, face = trimesh.proximity.closest_point(mesh, local.reshape(-1, 3).double().numpy())
+            normal = torch.as_tensor(mesh.face_normals[face], dtype=torch.float32).reshape(local.shape)
+            goal_local = torch.as_tensor(closest, dtype=torch.float32).reshape(local.shape) - depth * normal
+            goal = torch.einsum("tij,tkj->tki", R, goal_local) + o.pos[:, None]
+            dist = torch.as_tensor(dist, dtype=torch.float32).reshape(best.shape)
+            nearer = dist < best
+            best = torch.where(nearer, dist, best)
+            target = torch.where(nearer[..., None], goal, target)
+        joints[:, TIPS] = tips + w[..., None] * (target - tips)
+        new = make_hand(joints, h.wrist_quat, seq.fps, side, wrist_pos=h.wrist_pos)
+        new.tip_object_dist = h.tip_object_dist
+        hands[side] = new
+    return tip_object_distances(_replace_hands(seq, hands), meshes)
+
+
 def preprocess(seqs: list[Sequence], cfg, meshes_for=None) -> list[Sequence]:
     """Apply the configured chain (see :class:`maniptrans.config.PreprocessConfig`) to loaded sequences.
 
     Order: resample, wrist shift, crop, length filter, mirror (adds the mirrored copies), keypoint noise,
-    fingertip-object distances.
+    fingertip-object distances, fingertip press (``press_depth`` > 0).
 
     Args:
         seqs: sequences at their native rate.
@@ -354,7 +406,9 @@ def preprocess(seqs: list[Sequence], cfg, meshes_for=None) -> list[Sequence]:
         variants = [seq, mirror(seq)] if cfg.mirror else [seq]
         for v in variants:
             v = add_keypoint_noise(v, cfg.keypoint_noise, gen)
-            if cfg.tip_distances and v.object_names:
-                v = tip_object_distances(v, meshes_for(v))
+            if (cfg.tip_distances or cfg.press_depth > 0) and v.object_names:
+                meshes = meshes_for(v)
+                v = tip_object_distances(v, meshes)
+                v = press_tips(v, meshes, cfg.press_depth, cfg.press_range, cfg.press_full)
             out.append(v)
     return out

@@ -125,14 +125,16 @@ def retarget_action(
     ``[wrist force (3), wrist torque (3), joints (n)]`` in action units.
 
     Joints: the retargeted angles of the next frame ``r["q"]`` mapped to [-1, 1] by the joint limits. Wrist:
-    ``kp (p_ref - p) - kd v`` and ``kr rotvec(q_ref q^-1) - kw w`` towards the retargeted root pose of the next
+    ``kp (p_ref - p) + kd (v_ref - v)`` and ``kr rotvec(q_ref q^-1) + kw (w_ref - w)`` towards the retargeted root
+    pose of the next
     frame (``r["root_pos"]``, ``r["root_quat"]``), clamped to [-1, 1].
     """
     kp, kd, kr, kw = gains
     lo, hi = c.joint_limits[..., 0].to(s.q), c.joint_limits[..., 1].to(s.q)
     joints = (2 * (r["q"] - lo) / (hi - lo).clamp_min(1e-9) - 1).clamp(-1, 1)
-    force = kp * (r["root_pos"] - s.root_pos) - kd * s.root_lin_vel
-    torque = kr * quat_to_rotvec(quat_mul(r["root_quat"], quat_conj(s.root_quat))) - kw * s.root_ang_vel
+    force = kp * (r["root_pos"] - s.root_pos) + kd * (r["wrist_lin_vel"] - s.root_lin_vel)
+    rot_err = quat_to_rotvec(quat_mul(r["root_quat"], quat_conj(s.root_quat)))
+    torque = kr * rot_err + kw * (r["wrist_ang_vel"] - s.root_ang_vel)
     return _flat(torch.cat([torch.cat([force, torque], -1).clamp(-1, 1), joints], -1))
 
 

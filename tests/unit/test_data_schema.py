@@ -187,3 +187,32 @@ def test_preprocess_chain_counts_and_distances():
     assert torch.isfinite(d).all() and (d > 0).all()  # the fingertips float well above the box
     too_short = OmegaConf.structured(PreprocessConfig(min_frames=1000))
     assert preprocess([analytic_sequence()], too_short) == []
+
+
+def test_press_tips_moves_near_tips_into_the_surface_and_leaves_far_ones():
+    """A box of half-width 3 cm at the origin, rotated 90 deg about z; tips at 8 mm, 16 mm, 5 cm off the +x face and
+    one 2 mm inside it: press to 3 mm depth with reach 2 cm, full at 1.2 cm."""
+    from maniptrans.data.objects import object_mesh
+    from maniptrans.data.preprocess import TIPS, press_tips, tip_object_distances
+
+    T, fps = 4, 60.0
+    quat = rotvec_to_quat(torch.tensor([[0.0, 0.0, math.pi / 2]])).expand(T, 4)
+    joints = torch.zeros(T, 21, 3)
+    joints[:, :, 1] = 0.2  # everything else far away
+    gaps = torch.tensor([0.008, 0.016, 0.05, -0.002, 0.008])
+    for i, (tip, gap) in enumerate(zip(TIPS, gaps, strict=True)):
+        joints[:, tip] = torch.tensor([0.03 + gap, 0.004 * i, 0.0])
+    hand = make_hand(joints, torch.tensor([[1.0, 0, 0, 0]]).expand(T, 4), fps, "right")
+    box = make_object(torch.zeros(T, 3), quat, fps, mesh_path="primitive:box:0.06,0.06,0.06", name="box")
+    seq = make_sequence({"right": hand}, {"box": box}, name="press", fps=fps)
+    meshes = {"box": object_mesh(box.mesh_path)}
+    seq = tip_object_distances(seq, meshes)
+    assert torch.allclose(seq.hands["right"].tip_object_dist[0], gaps, atol=1e-5)
+    out = press_tips(seq, meshes, depth=0.003, reach=0.02, full=0.012)
+    d = out.hands["right"].tip_object_dist[0]
+    # fully pressed: 8 mm and -2 mm -> -3 mm; half way (w = 0.5): 16 mm -> 6.5 mm; 5 cm untouched
+    assert torch.allclose(d, torch.tensor([-0.003, 0.0065, 0.05, -0.003, -0.003]), atol=1e-5), d
+    moved = out.hands["right"].joints - seq.hands["right"].joints
+    assert moved[:, [k for k in range(21) if k not in TIPS]].abs().max() == 0  # only tips move
+    assert moved[:, TIPS, 1:].abs().max() < 1e-6  # along the face normal (world x)
+    assert press_tips(seq, meshes, depth=0.0) is seq

@@ -202,3 +202,21 @@ def test_observation_deltas_and_sizes():
     assert proprioception(s, ref, ObsContext()).shape == (N, H * (3 * n + 13))
     bps = torch.ones(1, 128, dtype=torch.float64)
     assert object_target(s, ref, ObsContext(bps=bps)).shape == (N, 23 + 128 + H * (P + 5))
+
+
+def test_retarget_wrist_pd_damps_towards_the_reference_velocity():
+    """A hand on its reference and moving with it needs no correction; one at rest is pushed along the reference
+    velocity (a PD damping towards rest would brake the moving hand and lag ``kd v / kp`` behind)."""
+    from maniptrans.envs.observations import RETARGET_WRIST_GAINS, retarget_action
+
+    kp, kd, kr, kw = RETARGET_WRIST_GAINS
+    ctx = ObsContext(joint_limits=torch.tensor([[-1.0, 1.0]] * n).expand(H, n, 2))
+    ref = reference()
+    ref["q"] = torch.zeros(N, H, n, dtype=torch.float64)
+    ref["wrist_lin_vel"][..., 0] = 0.2  # m/s along x
+    ref["wrist_ang_vel"][..., 2] = 1.0  # rad/s about z
+    moving = state(root_lin_vel=ref["wrist_lin_vel"].clone(), root_ang_vel=ref["wrist_ang_vel"].clone())
+    a = retarget_action(moving, ref, ctx).reshape(N, H, -1)
+    assert a[..., :6].abs().max() < 1e-9
+    a = retarget_action(state(), ref, ctx).reshape(N, H, -1)
+    assert torch.allclose(a[..., 0], full(kd * 0.2)[:, None]) and torch.allclose(a[..., 5], full(kw * 1.0)[:, None])

@@ -43,8 +43,9 @@ from maniptrans.geometry import quat_to_matrix
 log = logging.getLogger(__name__)
 
 SIDES = ("right", "left")
-#: plausible wrist-to-middle-tip length of a human hand after scaling (m)
-HAND_LENGTH_RANGE = (0.08, 0.35)
+#: plausible wrist-to-middle-MCP length of a human hand after scaling (m): unlike the fingertip, the knuckle does
+#: not move with the grasp, so a curled hand passes
+HAND_LENGTH_RANGE = (0.05, 0.15)
 QUAT_ORDERS = ("wxyz", "xyzw")
 
 
@@ -161,12 +162,12 @@ def metre_mesh(mesh_file: Path, scale: float) -> Path:
 
 
 def _check_hand_size(joints: np.ndarray, valid: np.ndarray, path: Path, key: str, unit_scale: float) -> None:
-    length = float(np.median(np.linalg.norm(joints[valid, 12] - joints[valid, 0], axis=-1)))
+    length = float(np.median(np.linalg.norm(joints[valid, 9] - joints[valid, 0], axis=-1)))
     lo, hi = HAND_LENGTH_RANGE
     if not lo <= length <= hi:
         guess = " (millimetres? set data.unit_scale=0.001)" if length > 10 else ""
         raise TrackError(
-            f"{path}: key '{key}': the wrist-to-middle-tip length is {length:.4g} m after data.unit_scale="
+            f"{path}: key '{key}': the wrist-to-middle-knuckle (MCP) length is {length:.4g} m after data.unit_scale="
             f"{unit_scale}; expected a human hand, {lo}-{hi} m{guess}"
         )
 
