@@ -83,8 +83,8 @@ def load_sequence(path: str | Path, resolve_paths: bool = True) -> Sequence:
     path = Path(path)
     try:
         data = dict(np.load(path, allow_pickle=False))
-    except (OSError, ValueError, zipfile.BadZipFile) as e:
-        raise SequenceFormatError(f"{path}: not a readable .npz file ({e})") from None
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as e:  # EOFError: a 0-byte file
+        raise SequenceFormatError(f"{path}: not a readable .npz file ({type(e).__name__}: {e})") from None
 
     def get(key: str) -> np.ndarray:
         if key not in data:

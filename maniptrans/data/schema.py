@@ -109,13 +109,30 @@ class Sequence:
         return (self.num_frames - 1) / self.fps
 
 
+#: how far a quaternion's norm may be from 1 (float32 data written by other tools drift a little)
+QUAT_NORM_TOLERANCE = 1e-2
+
+
+def _check_unit_quaternions(label: str, quat: torch.Tensor) -> None:
+    norm = quat.double().norm(dim=-1)
+    bad = ~((norm - 1).abs() <= QUAT_NORM_TOLERANCE)  # NaN counts as bad
+    if bad.any():
+        frames = bad.nonzero().flatten().tolist()
+        raise ValueError(
+            f"{label} is not a unit quaternion in {len(frames)} frames (first {frames[:5]}, norms "
+            f"{[round(float(norm[f]), 4) for f in frames[:5]]}); expected wxyz with norm 1"
+        )
+
+
 def make_sequence(
     hands: dict[str, HandTrajectory], objects: dict[str, ObjectTrajectory] | None = None, **meta
 ) -> Sequence:
     """Assemble a :class:`Sequence` from per-hand and per-object trajectories of equal length.
 
     Raises:
-        ValueError: no hand, more than two objects, or lengths that differ.
+        ValueError: no hand, more than two objects, lengths that differ, or an orientation that is not a unit
+            quaternion (an all-zero or NaN wrist quaternion would turn retargeting into NaN); the message names
+            the hand or object and the first bad frames.
     """
     objects = objects or {}
     if not hands:
@@ -126,6 +143,10 @@ def make_sequence(
     if len(set(lengths.values())) != 1:
         raise ValueError(f"hands and objects must have the same number of frames, got {lengths}")
     T = next(iter(lengths.values()))
+    for label, quat in [(f"hand '{k}' wrist_quat", v.wrist_quat) for k, v in hands.items()] + [
+        (f"object '{k}' quat", v.quat) for k, v in objects.items()
+    ]:
+        _check_unit_quaternions(label, quat)
     return Sequence(
         hands=TensorDict(dict(hands), batch_size=[T]),
         objects=TensorDict(dict(objects), batch_size=[T]),

@@ -194,11 +194,17 @@ class ReferenceBank:
 def retargeted_inits(
     embodiment, sequences: list[Sequence], sides: list[str], settings=None
 ) -> list[dict[str, HandInit]]:
-    """Initial robot states per sequence and side from batched keypoint IK (cached on disk per sequence)."""
+    """Initial robot states per sequence and side from batched keypoint IK (cached on disk per sequence).
+
+    More than one sequence shows a progress bar (sequences done, ETA): a cold cache takes seconds per sequence.
+    """
+    from tqdm import tqdm
+
     from maniptrans.retarget import retarget_sequence
 
     out = []
-    for seq in sequences:
+    bar = tqdm(sequences, desc=f"retarget ({embodiment.name})", unit="seq", disable=len(sequences) < 2, leave=False)
+    for seq in bar:
         res = retarget_sequence(seq, embodiment, settings, sides=sides)
         out.append({s: HandInit(res[s].root_pos.float(), res[s].root_quat.float(), res[s].q.float()) for s in sides})
     return out

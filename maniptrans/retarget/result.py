@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -116,5 +117,5 @@ class RetargetResult:
                     cache_key=str(z["cache_key"]),
                     from_cache=True,
                 )
-        except (OSError, KeyError, ValueError) as e:
-            raise ValueError(f"{path}: not a readable retarget result ({e})") from None
+        except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile) as e:  # 0-byte, truncated, damaged
+            raise ValueError(f"{path}: not a readable retarget result ({type(e).__name__}: {e})") from None

@@ -57,12 +57,28 @@ def retarget_hand(
                 _log.debug("retarget cache hit: %s", path)
                 return result
         except ValueError as e:
-            _log.warning("ignoring unreadable retarget cache file: %s", e)
+            _log.warning("ignoring unreadable retarget cache file (recomputing it): %s", e)
     result = retarget_keypoints(hand, joints, wrist_pos, wrist_quat, settings, embodiment, device)
+    _check_finite(result, sequence, hand.side)
     result.cache_key = key
     result.save(path)
     _log.debug("retarget cache write: %s", path)
     return result
+
+
+def _check_finite(result: RetargetResult, sequence: str, side: str) -> None:
+    """Refuse (and never cache) a result with NaN or inf, naming the sequence, the side and the first frames."""
+    bad = ~(
+        torch.isfinite(result.q).all(-1)
+        & torch.isfinite(result.root_pos).all(-1)
+        & torch.isfinite(result.root_quat).all(-1)
+    )
+    if bad.any():
+        frames = bad.nonzero().flatten().tolist()
+        raise ValueError(
+            f"retargeting sequence '{sequence}' ({side} hand) gave NaN/inf robot states in {len(frames)} of "
+            f"{bad.numel()} frames (first: {frames[:5]}); check that sequence's keypoints and wrist orientation"
+        )
 
 
 def retarget_sequence(

@@ -108,6 +108,17 @@ def test_not_an_npz(tmp_path):
     (tmp_path / "bad.npz").write_text("hello")
     with pytest.raises(SequenceFormatError, match="bad.npz"):
         load_sequence(tmp_path / "bad.npz")
+    (tmp_path / "empty.npz").write_bytes(b"")  # np.load raises a bare EOFError on a 0-byte file
+    with pytest.raises(SequenceFormatError, match="empty.npz.*not a readable"):
+        load_sequence(tmp_path / "empty.npz")
+
+
+def test_zero_wrist_quaternion_is_rejected_at_load(tmp_path):
+    """An all-zero quaternion in one frame used to pass, then turn the whole retargeted sequence into NaN."""
+    quat = np.array(np.load(save_sequence(analytic_sequence(), tmp_path / "x.npz"))["hands.right.wrist_quat"])
+    quat[7] = 0.0
+    with pytest.raises(SequenceFormatError, match=r"s.npz: hand 'right' wrist_quat is not a unit quaternion.*\[7\]"):
+        load_sequence(_corrupt(tmp_path, **{"hands.right.wrist_quat": quat}))
 
 
 def test_mirror_twice_is_identity_and_swaps_sides():

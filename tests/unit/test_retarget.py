@@ -182,3 +182,38 @@ def test_real_track_fingertips_under_1cm(shared, name):
     res = retarget_sequence(seq, name, FAST, cache=False)["right"]
     assert res.num_frames == 90
     assert res.mean_fingertip_error < 0.01, res.summary()
+
+
+@pytest.mark.parametrize("damage", ["empty", "truncated"])
+def test_damaged_cache_entry_is_a_miss_that_is_recomputed(tmp_path, caplog, damage):
+    """A 0-byte or truncated cache file (a killed writer, a full disk) warns with its path and is rewritten."""
+    seq = mano_standin(12, seed=3)
+    settings = dataclasses.replace(FAST, iterations=10, first_frame_iterations=20, rescue_iterations=10)
+    emb = load_embodiment("inspire")
+    first = retarget_sequence(seq, emb, settings, cache_root=tmp_path)["right"]
+    (path,) = tmp_path.glob("*.npz")
+    good = path.read_bytes()
+    path.write_bytes(b"" if damage == "empty" else good[: len(good) // 2])
+    with caplog.at_level("WARNING"):
+        again = retarget_sequence(seq, emb, settings, cache_root=tmp_path)["right"]
+    assert not again.from_cache and str(path) in caplog.text
+    torch.testing.assert_close(again.q, first.q)
+    assert RetargetResult.load(path).from_cache  # rewritten whole
+
+
+def test_nan_retarget_result_is_refused_and_not_cached(tmp_path, monkeypatch):
+    import maniptrans.retarget.sequence as rs
+
+    seq = mano_standin(6, seed=4)
+    real = rs.retarget_keypoints
+
+    def poisoned(*a, **k):
+        res = real(*a, **k)
+        res.q[2] = float("nan")
+        return res
+
+    monkeypatch.setattr(rs, "retarget_keypoints", poisoned)
+    settings = dataclasses.replace(FAST, iterations=5, first_frame_iterations=10, rescue_iterations=5)
+    with pytest.raises(ValueError, match=r"'mano_standin_right_4'.*right hand.*NaN.*first: \[2\]"):
+        retarget_sequence(seq, load_embodiment("inspire"), settings, cache_root=tmp_path)
+    assert not list(tmp_path.glob("*.npz"))
