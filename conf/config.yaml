@@ -17,9 +17,9 @@ hydra:
   job:
     chdir: false
   run:
-    dir: ${maniptrans_root:}/outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${hydra:runtime.choices.stage}_${hydra:runtime.choices.embodiment}
+    dir: ${output_root:}/${now:%Y-%m-%d}/${now:%H-%M-%S}_${hydra:runtime.choices.stage}_${hydra:runtime.choices.embodiment}_${run_id:}
   sweep:
-    dir: ${maniptrans_root:}/outputs/multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
+    dir: ${output_root:}/multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}_${run_id:}
     subdir: ${hydra.job.num}_${hydra:runtime.choices.stage}_${hydra:runtime.choices.embodiment}
   help:
     app_name: maniptrans

@@ -11,6 +11,8 @@ from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
+from maniptrans.atomic import temp_path
+
 log = logging.getLogger("maniptrans")
 
 Stage = Callable[[DictConfig, Path], dict[str, Any]]
@@ -318,7 +320,7 @@ def run(cfg: DictConfig) -> dict[str, Any]:
     if name not in STAGES:
         raise KeyError(f"unknown stage '{name}'; registered stages: {list_stages()}")
     result = STAGES[name](cfg, run_dir)
-    tmp = run_dir / "result.json.tmp"
+    tmp = temp_path(run_dir / "result.json")
     tmp.write_text(json.dumps(result, indent=2, default=str))
     tmp.replace(run_dir / "result.json")
     log.info("stage %s done; outputs in %s", name, run_dir)

@@ -6,6 +6,8 @@ a wrong type fails when Hydra composes the config, with Hydra's message naming t
 
 from __future__ import annotations
 
+import os
+import socket
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -691,3 +693,20 @@ def register_configs() -> None:
         cs.store(group="data", name=f"{name}_schema", node=node)
     if not OmegaConf.has_resolver("maniptrans_root"):
         OmegaConf.register_new_resolver("maniptrans_root", lambda: str(project_root()))
+    if not OmegaConf.has_resolver("output_root"):
+        OmegaConf.register_new_resolver("output_root", lambda: str(output_root()))
+    if not OmegaConf.has_resolver("run_id"):
+        OmegaConf.register_new_resolver("run_id", run_id)
+
+
+def output_root(cwd: Path | None = None) -> Path:
+    """Where runs go: ``./outputs`` of the working directory, as Hydra does by default; the checkout's own
+    ``outputs/`` when working inside the checkout (any sub-folder of it)."""
+    cwd = (cwd or Path.cwd()).resolve()
+    root = project_root().resolve()
+    return root / "outputs" if cwd == root or root in cwd.parents else cwd / "outputs"
+
+
+def run_id() -> str:
+    """A suffix that keeps run folders apart when two runs start in the same second: the host and process id."""
+    return f"{socket.gethostname().split('.')[0]}-{os.getpid()}"

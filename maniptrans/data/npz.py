@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from maniptrans.atomic import temp_path
 from maniptrans.data.objects import PRIMITIVE_PREFIX
 from maniptrans.data.schema import NUM_KEYPOINTS, HandTrajectory, ObjectTrajectory, Sequence, make_sequence
 
@@ -62,7 +63,7 @@ def save_sequence(seq: Sequence, path: str | Path) -> Path:
         arrays[f"objects.{name}.mesh_path"] = np.array(o.mesh_path)
         arrays[f"objects.{name}.mass"] = np.array(float(o.mass))
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
+    tmp = temp_path(path)
     with open(tmp, "wb") as fh:
         np.savez(fh, **arrays)
     tmp.replace(path)

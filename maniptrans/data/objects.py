@@ -13,6 +13,8 @@ import numpy as np
 import torch
 import trimesh
 
+from maniptrans.atomic import temp_path
+
 log = logging.getLogger(__name__)
 
 DENSITY = 200.0  # kg/m^3 (REFERENCE.md section 3)
@@ -125,7 +127,7 @@ def convex_parts(
         warnings.warn(f"CoACD failed ({e}); using the single convex hull", stacklevel=2)
         hulls = [mesh.convex_hull]
     cached.parent.mkdir(parents=True, exist_ok=True)
-    tmp = cached.with_suffix(".tmp.npz")
+    tmp = temp_path(cached, keep_suffix=True)
     np.savez(
         tmp,
         n=len(hulls),

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
+from maniptrans.atomic import temp_path
 from maniptrans.data.objects import object_mesh
 from maniptrans.data.preprocess import resample
 from maniptrans.data.schema import Sequence
@@ -129,7 +130,7 @@ def write_capture_clip(seq: Sequence, out_dir: str | Path, realism: CaptureReali
             shifted.update_faces(keep)
         shifted.vertices = np.asarray(shifted.vertices) * unit
         mesh_file = out_dir / f"{seq.name}_{name}.obj"
-        tmp = mesh_file.with_name(f"{mesh_file.stem}.tmp.obj")
+        tmp = temp_path(mesh_file, keep_suffix=True)
         shifted.export(tmp)
         tmp.replace(mesh_file)
         origin = p + np.einsum("tij,j->ti", R, c)  # world position of the mesh file's origin
@@ -158,7 +159,7 @@ def write_capture_clip(seq: Sequence, out_dir: str | Path, realism: CaptureReali
             j[lost] = j[lost] - j[lost][:, :1]
         arrays[f"{side}_joints"] = j
     path = out_dir / f"{seq.name}.npz"
-    tmp = out_dir / f"{seq.name}.tmp.npz"
+    tmp = temp_path(path, keep_suffix=True)
     np.savez(tmp, **arrays)
     tmp.replace(path)
     return path

@@ -22,6 +22,8 @@ import trimesh
 import yourdfpy
 from scipy.spatial.transform import Rotation
 
+from maniptrans.atomic import temp_path
+
 #: Reflection across the plane whose normal is the given axis.
 MIRROR_AXES = {"x": 0, "y": 1, "z": 2}
 
@@ -423,6 +425,6 @@ def write_urdf(model: RobotModel, path: str | Path, header: str = "", fusestatic
     if header:
         text = f"<!-- {header} -->\n" + text
     path = Path(path)
-    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp = temp_path(path)
     tmp.write_text('<?xml version="1.0"?>\n' + text + "\n")
     tmp.replace(path)

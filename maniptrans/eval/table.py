@@ -8,6 +8,8 @@ import math
 from collections.abc import Sequence
 from pathlib import Path
 
+from maniptrans.atomic import temp_path
+
 #: Table columns: (row key, header, format)
 COLUMNS: tuple[tuple[str, str, str], ...] = (
     ("method", "Method", "{}"),
@@ -52,7 +54,7 @@ def write_text_atomic(path: str | Path, text: str) -> Path:
     """Write ``text`` to ``path`` through a temporary file in the same folder and a rename."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
+    tmp = temp_path(path)
     tmp.write_text(text)
     tmp.replace(path)
     return path

@@ -16,6 +16,8 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
+from maniptrans.atomic import is_temp, temp_path
+
 try:  # POSIX
     import fcntl
 except ImportError:  # pragma: no cover - Windows: no locking, one writer per root
@@ -24,16 +26,10 @@ except ImportError:  # pragma: no cover - Windows: no locking, one writer per ro
 FORMAT = "maniptrans-dexmanipnet"
 FORMAT_VERSION = 1
 MANIFEST = "manifest.json"
-TMP_SUFFIX = ".tmp"
-
-
-def temp_path(path: Path) -> Path:
-    """The temporary name a file is written under before it is renamed into place."""
-    return path.with_name(path.name + TMP_SUFFIX)
 
 
 def atomic_write_json(path: str | Path, obj: Any) -> Path:
-    """Write ``obj`` as indented JSON to ``<path>.tmp``, flush it to disk, then rename it to ``path``."""
+    """Write ``obj`` as indented JSON to a temporary name unique to this writer, flush it, then rename it."""
     path = Path(path)
     tmp = temp_path(path)
     with open(tmp, "w") as f:
@@ -126,13 +122,14 @@ def completed(root: str | Path) -> dict[str, dict[str, Any]]:
 
 
 def remove_stale_temp(root: str | Path) -> list[Path]:
-    """Delete temporary files left by a killed run (``*.tmp`` in ``root`` and its sequence folders).
+    """Delete temporary files left by a killed run (:func:`maniptrans.atomic.is_temp` names in ``root`` and its
+    sequence folders).
 
     Returns:
         The paths removed.
     """
     root = Path(root)
-    found = [*root.glob("*" + TMP_SUFFIX), *root.glob("sequences/*/*" + TMP_SUFFIX)]
+    found = [p for p in [*root.glob("*"), *root.glob("sequences/*/*")] if p.is_file() and is_temp(p)]
     for p in found:
         p.unlink(missing_ok=True)
     return found

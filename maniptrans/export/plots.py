@@ -9,12 +9,12 @@ from __future__ import annotations
 import fnmatch
 import logging
 import math
-import os
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
+from maniptrans.atomic import temp_path
 from maniptrans.eval.rollout import Rollout
 from maniptrans.export.frame_errors import SUCCESS_THRESHOLDS, UNITS, frame_errors
 
@@ -38,7 +38,7 @@ def _save(fig, path: str | Path) -> Path:
     plt = _pyplot()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.png")
+    tmp = temp_path(path, keep_suffix=True)
     try:
         fig.savefig(tmp, format="png", dpi=DPI)
         tmp.replace(path)

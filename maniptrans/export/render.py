@@ -8,6 +8,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from maniptrans.atomic import temp_path
+
 
 class RenderingUnavailable(RuntimeError):
     """No OpenGL backend could create an offscreen context."""
@@ -60,7 +62,7 @@ def render_png(
         renderer.close()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.stem + ".tmp.png")
+    tmp = temp_path(path, keep_suffix=True)
     Image.fromarray(np.asarray(pixels)).save(tmp)
     tmp.replace(path)
     return path

@@ -19,7 +19,6 @@ even width and height.
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,6 +26,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from maniptrans.atomic import temp_path
 from maniptrans.config import ObjectsConfig, SimConfig
 from maniptrans.data.objects import RigidObject, object_mesh
 from maniptrans.embodiments import Embodiment
@@ -398,7 +398,7 @@ def write_mp4(frames: Iterable[np.ndarray], path: str | Path, fps: float, crf: i
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.mp4")
+    tmp = temp_path(path, keep_suffix=True)
     n, size = 0, None
     try:
         with av.open(str(tmp), mode="w", format="mp4") as container:

@@ -9,6 +9,8 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from maniptrans.atomic import temp_path
+
 
 @dataclass
 class RetargetResult:
@@ -80,7 +82,7 @@ class RetargetResult:
         """Write to ``path`` (``.npz``) atomically: a temporary name in the same folder, then a rename."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(f".{path.name}.{np.random.default_rng().integers(1 << 62):x}.tmp")
+        tmp = temp_path(path)
         arrays = {k: getattr(self, k).detach().cpu().numpy() for k in self._ARRAYS}
         meta = {
             "embodiment": np.array(self.embodiment),

@@ -8,6 +8,8 @@ from typing import Any
 
 import torch
 
+from maniptrans.atomic import temp_path
+
 PATTERN = re.compile(r"ckpt_(\d+)\.pt$")
 
 
@@ -15,7 +17,7 @@ def save_checkpoint(path: str | Path, payload: dict[str, Any]) -> Path:
     """Write ``payload`` with ``torch.save`` to a temporary name, then rename (never half-written)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
+    tmp = temp_path(path)
     torch.save(payload, tmp)
     tmp.replace(path)
     return path

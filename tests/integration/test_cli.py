@@ -132,3 +132,20 @@ def test_data_stage_writes_sequences_and_prints_summary(tmp_path, shared):
     files = sorted((run_dir / "sequences").glob("*.npz"))
     assert [f.stem for f in files] == ["human_joint_right", "human_joint_right_mirrored"]
     assert load_sequence(files[1]).sides == ["left"]
+
+
+def test_runs_started_together_keep_separate_dirs_under_the_working_directory(tmp_path):
+    """Two runs forked in the same second (no hydra.run.dir given) get their own run folders, under ./outputs of
+    the working directory (not the checkout's)."""
+    env = {**os.environ, "HYDRA_FULL_ERROR": "0"}
+    cmd = [sys.executable, "-m", "maniptrans", "stage=info", "embodiment=allegro"]
+    procs = [subprocess.Popen(cmd, cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT) for _ in "ab"]
+    for p in procs:
+        out, _ = p.communicate(timeout=600)
+        assert p.returncode == 0, out.decode()[-2000:]
+    results = sorted((tmp_path / "outputs").glob("*/*_info_allegro_*/result.json"))
+    assert len(results) == 2, list((tmp_path / "outputs").rglob("*"))
+    times = {p.parent.name.split("_")[0] for p in results}
+    pids = {p.parent.name.rsplit("-", 1)[-1] for p in results}
+    assert len(pids) == 2 and {str(p.pid) for p in procs} == pids
+    print("run dirs:", [p.parent.name for p in results], "start seconds:", times)

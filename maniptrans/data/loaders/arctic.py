@@ -33,6 +33,7 @@ import numpy as np
 import torch
 import trimesh
 
+from maniptrans.atomic import temp_path
 from maniptrans.data.loaders import register_loader
 from maniptrans.data.loaders.files import find_sequence_files
 from maniptrans.data.mano_model import (
@@ -121,7 +122,7 @@ def metre_copy(template: Path) -> Path:
         if (template / name).is_file():
             mesh = trimesh.load(template / name, process=False, force="mesh")
             mesh.vertices = np.asarray(mesh.vertices) * MM
-            tmp = out_dir / f".{name}.tmp.obj"
+            tmp = temp_path(out_dir / name, keep_suffix=True)
             mesh.export(tmp)
             tmp.replace(out_dir / name)
     return out

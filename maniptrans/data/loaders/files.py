@@ -6,6 +6,8 @@ import fnmatch
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
+from maniptrans.atomic import is_temp
+
 
 def select_files(path: str | None, patterns: Iterable[str], suffixes: Iterable[str], key: str) -> list[Path]:
     """Files to load, sorted.
@@ -26,7 +28,7 @@ def select_files(path: str | None, patterns: Iterable[str], suffixes: Iterable[s
         raise FileNotFoundError(f"'{key}': {root} does not exist")
     if root.is_file():
         return [root]
-    files = sorted({f for s in suffixes for f in root.rglob(s) if not f.name.endswith(".tmp")})
+    files = sorted({f for s in suffixes for f in root.rglob(s) if not is_temp(f)})  # skip half-written files
     patterns = list(patterns)
     if patterns:
         files = [

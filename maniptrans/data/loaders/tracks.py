@@ -23,13 +23,13 @@ from __future__ import annotations
 
 import hashlib
 import logging
-import os
 from pathlib import Path
 
 import numpy as np
 import torch
 import trimesh
 
+from maniptrans.atomic import temp_path
 from maniptrans.config import TracksDataConfig
 from maniptrans.data.loaders import register_loader
 from maniptrans.data.loaders.files import select_files
@@ -155,7 +155,7 @@ def metre_mesh(mesh_file: Path, scale: float) -> Path:
         raise TrackError(f"{mesh_file}: is not a triangle mesh (no faces)")
     mesh.vertices = np.asarray(mesh.vertices) * scale
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f"{out.stem}.{os.getpid()}.tmp.obj")
+    tmp = temp_path(out, keep_suffix=True)
     mesh.export(tmp)
     tmp.replace(out)
     return out
