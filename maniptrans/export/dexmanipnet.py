@@ -304,10 +304,11 @@ def write_rollouts(
 ) -> Path:
     """Write the rollouts of one sequence as ``<root>/sequences/<id>_<tag>/``, atomically, and list it complete.
 
-    The folder's manifest entry is removed first, ``rollouts.hdf5`` and ``seq_info.json`` are each written to
-    a temporary name unique to the writer and renamed into place, then the entry is added back; temporary files of a killed earlier
-    run in the folder are replaced. Successful rollouts go to ``rollouts/successful/rollout_<i>``, failed ones to
-    ``rollouts/failed/rollout_<i>``, ``i`` counting within each group in input order.
+    The folder's manifest entry is removed first, ``rollouts.hdf5`` and ``seq_info.json`` are each written to a
+    temporary name unique to the writer and renamed into place, then the entry is added back; temporary files of
+    a killed earlier run in the folder are removed. Successful rollouts go to
+    ``rollouts/successful/rollout_<i>``, failed ones to ``rollouts/failed/rollout_<i>``, ``i`` counting within each
+    group in input order.
 
     Args:
         root: dataset root.

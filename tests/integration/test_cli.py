@@ -139,7 +139,9 @@ def test_runs_started_together_keep_separate_dirs_under_the_working_directory(tm
     the working directory (not the checkout's)."""
     env = {**os.environ, "HYDRA_FULL_ERROR": "0"}
     cmd = [sys.executable, "-m", "maniptrans", "stage=info", "embodiment=allegro"]
-    procs = [subprocess.Popen(cmd, cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT) for _ in "ab"]
+    procs = [
+        subprocess.Popen(cmd, cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT) for _ in "ab"
+    ]
     for p in procs:
         out, _ = p.communicate(timeout=600)
         assert p.returncode == 0, out.decode()[-2000:]
