@@ -305,8 +305,12 @@ def render_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
 
 
 def run(cfg: DictConfig) -> dict[str, Any]:
-    """Run the stage ``cfg.stage.name``: save the resolved config, run, save ``result.json``."""
+    """Run the stage ``cfg.stage.name``: check the config's values, save it resolved, run, save ``result.json``."""
     import torch
+
+    from maniptrans.validation import validate_config
+
+    validate_config(cfg)
 
     torch.manual_seed(cfg.seed)  # network initialisation and action sampling; envs seed from stage.env.seed
     if cfg.sim.threads:

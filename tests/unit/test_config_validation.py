@@ -1,0 +1,48 @@
+"""Values no schema type can refuse are refused before anything heavy starts, with the key named."""
+
+import pytest
+from hydra import compose, initialize_config_dir
+from hydra.core.global_hydra import GlobalHydra
+
+from maniptrans.config import conf_dir, register_configs
+from maniptrans.validation import ConfigValueError, validate_config
+
+
+def composed(*overrides):
+    register_configs()
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
+        return compose(config_name="config", overrides=list(overrides))
+
+
+@pytest.mark.parametrize(
+    "override, key",
+    [
+        ("sim.timestep=0", "sim.timestep=0"),
+        ("sim.substeps=0", "sim.substeps=0"),
+        ("stage.env.num_envs=0", "stage.env.num_envs=0"),
+        ("algo.horizon=-1", "algo.horizon=-1"),
+        ("algo.minibatch_size=0", "algo.minibatch_size=0"),
+        ("stage.checkpoint_every=0", "stage.checkpoint_every=0"),
+        ("logger.log_every=0", "logger.log_every=0"),
+        ("stage.total_frames=100", "stage.total_frames=100: less than one batch"),
+    ],
+)
+def test_impossible_values_are_named(override, key):
+    validate_config(composed("stage=residual"))  # the defaults pass
+    with pytest.raises(ConfigValueError, match=key.replace(".", r"\.")):
+        validate_config(composed("stage=residual", override))
+
+
+def test_the_cli_refuses_before_retargeting(tmp_path):
+    import subprocess
+    import sys
+
+    proc = subprocess.run(
+        [sys.executable, "-m", "maniptrans", "stage=residual", "sim.timestep=0", f"hydra.run.dir={tmp_path}"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode != 0 and "sim.timestep=0.0: expected a positive value" in proc.stderr + proc.stdout
+    assert not (tmp_path / "resolved_config.yaml").exists()
