@@ -134,7 +134,10 @@ def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     side = cfg.stage.side
     seqs = [_single_side(s, side) for s in load_data(cfg.data)]
     if not seqs:
-        raise ValueError(f"data '{cfg.data.name}' gave no sequences for the imitator")
+        raise ValueError(
+            f"data '{cfg.data.name}' gave no sequences for the imitator: all filtered out, or shorter than "
+            f"data.preprocess.min_frames={cfg.data.preprocess.min_frames} (see the warnings above)"
+        )
     n_held = max(1, len(seqs) // 10) if len(seqs) > 1 else 0  # the last 10% are held out for evaluation
     held_out = seqs[len(seqs) - n_held :] if n_held else seqs
     train_seqs = seqs[: len(seqs) - n_held] if n_held else seqs
@@ -221,6 +224,11 @@ def _train_residual(cfg: DictConfig, run_dir: Path) -> TrainedResidual:
     seqs = load_data(cfg.data)
     wanted = cfg.stage.sequence
     chosen = [s for s in seqs if (s.name == wanted if wanted else s.object_names)]
+    if not seqs:
+        raise ValueError(
+            f"data '{cfg.data.name}' (data.path={cfg.data.get('path')}) gave no sequences: all filtered out, or "
+            f"shorter than data.preprocess.min_frames={cfg.data.preprocess.min_frames} (see the warnings above)"
+        )
     if not chosen:
         names = [s.name for s in seqs]
         raise ValueError(

@@ -59,6 +59,8 @@ def object_mesh(mesh_path: str | Path) -> trimesh.Trimesh:
         ValueError: a malformed primitive URI or a file that is not a mesh (the message names it).
     """
     ref = str(mesh_path)
+    if not ref.strip() or ref == ".":
+        raise ValueError("an object has an empty mesh path; expected a mesh file or e.g. 'primitive:box:0.06,0.06,0.1'")
     if ref.startswith(PRIMITIVE_PREFIX):
         try:
             kind, sizes = ref[len(PRIMITIVE_PREFIX) :].split(":")

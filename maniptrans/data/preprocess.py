@@ -6,6 +6,7 @@ compose; :func:`preprocess` applies the configured chain.
 
 from __future__ import annotations
 
+import logging
 import math
 
 import torch
@@ -22,6 +23,7 @@ from maniptrans.geometry import (
 
 MIRROR = torch.diag(torch.tensor([-1.0, 1.0, 1.0]))  # world reflection used for left/right mirroring (x -> -x)
 TIPS = [4, 8, 12, 16, 20]
+_log = logging.getLogger(__name__)
 MIDDLE_PROXIMAL = 9
 
 
@@ -402,6 +404,13 @@ def preprocess(seqs: list[Sequence], cfg, meshes_for=None) -> list[Sequence]:
         stop = None if cfg.max_frames is None else cfg.start_frame + cfg.max_frames
         seq = crop(seq, cfg.start_frame, stop)
         if not long_enough(seq, cfg.min_frames):
+            _log.warning(
+                "%s: dropped, %d frames at %g fps after cropping (data.preprocess.min_frames=%d)",
+                seq.name,
+                seq.num_frames,
+                cfg.fps,
+                cfg.min_frames,
+            )
             continue
         variants = [seq, mirror(seq)] if cfg.mirror else [seq]
         for v in variants:

@@ -90,3 +90,20 @@ def test_missing_path_is_clear(tmp_path):
         get_loader("keypoints")(cfg(tmp_path / "nowhere"))
     with pytest.raises(FileNotFoundError, match="no .*files in"):
         get_loader("keypoints")(cfg(tmp_path))
+
+
+def test_degenerate_inputs_are_named(tmp_path, caplog):
+    """A 0-frame track, an empty mesh path and a clip too short for min_frames each say which file and why."""
+    from maniptrans.data.objects import object_mesh
+
+    empty = tmp_path / "empty.npy"
+    np.save(empty, np.zeros((0, 21, 3)))
+    with pytest.raises(ValueError, match="empty.npy: the keypoint track has 0 frames"):
+        load_data(cfg(empty))
+    with pytest.raises(ValueError, match="empty mesh path"):
+        object_mesh("")
+    short = tmp_path / "short.npy"
+    np.save(short, 0.05 * np.random.default_rng(0).random((10, 21, 3)) + np.array([0, 0, 0.1]))
+    with caplog.at_level("WARNING"):
+        assert load_data(cfg(short)) == []
+    assert "short: dropped, 19 frames" in caplog.text and "min_frames=30" in caplog.text

@@ -52,6 +52,8 @@ def read_track(path: Path, key: str | None = None) -> np.ndarray:
     arr = np.asarray(arr, dtype=np.float64)
     if arr.ndim != 3 or arr.shape[1:] != (21, 3):
         raise ValueError(f"{path}: expected a (T, 21, 3) keypoint array, got shape {arr.shape}")
+    if arr.shape[0] < 2:
+        raise ValueError(f"{path}: the keypoint track has {arr.shape[0]} frames; expected at least 2")
     if not np.isfinite(arr).all():
         bad = np.unique(np.nonzero(~np.isfinite(arr))[0])
         raise ValueError(f"{path}: NaN or inf keypoints in {len(bad)} frames (first: {bad[:5].tolist()})")
