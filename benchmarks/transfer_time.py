@@ -68,7 +68,7 @@ def main() -> None:
         print(f"no successful rollout within {result['frames']:,} frames ({result['wall_s']:.0f} s of training)")
     print(
         f"final policy: E_r {ev.get('E_r_deg', float('nan')):.2f} deg, E_t {ev.get('E_t_cm', float('nan')):.2f} cm, "
-        f"E_j {ev['E_j_cm']:.2f} cm, E_ft {ev['E_ft_cm']:.2f} cm, success {ev['success_rate']:.0%}"
+        f"E_j {ev['E_j_cm']:.2f} cm, E_ft {ev['E_ft_cm']:.2f} cm, reached the end {ev['reached_end_rate']:.0%}"
     )
     print("paper: about 15 min on an RTX 4090 for a 60-frame single-hand sequence")
 

@@ -275,7 +275,7 @@ def _train_residual(cfg: DictConfig, run_dir: Path) -> TrainedResidual:
     )
     print(
         f"residual ({emb.name}, {seq.name}): {result['frames']} frames in {result['wall_s']} s, "
-        f"eval success {result['eval']['success_rate']:.2f}; checkpoint {result['checkpoint']}"
+        f"eval reached-end rate {result['eval']['reached_end_rate']:.2f}; checkpoint {result['checkpoint']}"
     )
     return TrainedResidual(result, policy.actor, emb, seq, meta, make_env)
 

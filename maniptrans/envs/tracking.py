@@ -221,7 +221,7 @@ class TrackingEnv(EnvBase):
             observation=Composite(obs_specs, shape=(N,)),
             reward_terms=Composite({k: Unbounded(shape=(N, 1), dtype=torch.float32) for k in term_names}, shape=(N,)),
             info=Composite(
-                success=Categorical(2, shape=(N, 1), dtype=torch.bool),
+                reached_end=Categorical(2, shape=(N, 1), dtype=torch.bool),
                 diverged=Categorical(2, shape=(N, 1), dtype=torch.bool),
                 frame=Unbounded(shape=(N, 1), dtype=torch.int64),
                 episode_steps=Unbounded(shape=(N, 1), dtype=torch.int64),
@@ -411,7 +411,11 @@ class TrackingEnv(EnvBase):
         terminated = (failures.any(-1) & (self.steps >= check_after)) | diverged
         last = self.bank.length[self.seq] - 1
         truncated = (self.t >= last) & ~terminated
-        success = truncated | ((self.t >= last - self.cfg.success_margin) & ~terminated)
+        # reached the end of its reference without failing, having been checked: an episode that starts within
+        # check_after frames of the end never faced a termination and does not count (it is not Table 1's success,
+        # which applies the paper's error thresholds to a whole rollout: maniptrans.eval.metrics)
+        tracked = self.steps >= check_after
+        reached_end = (truncated | (self.t >= last - self.cfg.success_margin)) & ~terminated & tracked
         if bool(diverged.any()):  # the state of a diverged env is garbage until its reset: keep it out of the batch
             self.diverged_total += int(diverged.sum())
             terms = torch.where(diverged[:, None], torch.zeros_like(terms), terms)
@@ -421,7 +425,7 @@ class TrackingEnv(EnvBase):
         self.needs_reset |= done
         obs = dict(zip(self.task.observations, groups, strict=True))
         fails = {k: failures[:, i] for i, k in enumerate(self.task.terminations)}
-        out = self._output(obs, terms, success, diverged, fails, errors=errors)
+        out = self._output(obs, terms, reached_end, diverged, fails, errors=errors)
         out.update(
             {
                 "reward": reward.float()[:, None],
@@ -451,7 +455,7 @@ class TrackingEnv(EnvBase):
         self,
         obs,
         terms=None,
-        success=None,
+        reached_end=None,
         diverged=None,
         fails=None,
         ids: torch.Tensor | None = None,
@@ -462,7 +466,7 @@ class TrackingEnv(EnvBase):
         """The non-MDP outputs (observations, reward terms ``(N, T)``, info) of every env, or of envs ``ids`` only
         (whose state is ``state`` when given).
 
-        With ``nonzero_only`` (a partial reset) the outputs that are zero right after a reset (reward terms, success,
+        With ``nonzero_only`` (a partial reset) the outputs that are zero right after a reset (reward terms, the end,
         divergence, failures, episode steps) are left out: TorchRL's reset fills keys missing from the reset's
         output with zeros in the reset rows, and a reset is cheaper by as many entries. ``errors`` ``(N, 4)``: the
         tracking errors when already computed (see :func:`~maniptrans.envs.step_terms.tracking_errors`)."""
@@ -478,7 +482,7 @@ class TrackingEnv(EnvBase):
             errors = tracking_errors(state, self.reference(t, seq), bool(self.num_objects))
         counters = torch.stack([t, self.steps[rows], seq], -1)  # a copy: the env's counters change in place
         info = {
-            "success": zeros if success is None else success[:, None],
+            "reached_end": zeros if reached_end is None else reached_end[:, None],
             "diverged": zeros if diverged is None else diverged[:, None],
             "frame": counters[:, 0:1],
             "episode_steps": counters[:, 1:2],

@@ -21,7 +21,7 @@ from maniptrans.export.frame_errors import SUCCESS_THRESHOLDS, UNITS, frame_erro
 DPI = 100
 #: Tag groups in the order they are drawn (``maniptrans/rl/train.py`` writes these); others follow, sorted.
 TAG_ORDER = ("train/", "eval/", "reward_terms/", "curriculum/", "perf/")
-TRAIN_FIRST = ("train/reward", "train/success_rate", "train/E_ft_cm", "train/E_j_cm", "train/episode_frames")
+TRAIN_FIRST = ("train/reward", "train/reached_end_rate", "train/E_ft_cm", "train/E_j_cm", "train/episode_frames")
 
 
 def _pyplot():

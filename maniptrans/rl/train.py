@@ -1,7 +1,7 @@
 """Assemble policy, PPO and collector from config and run the training loop (both ManipTrans stages).
 
 The loop is explicit: the collector fills ``num_envs x horizon`` frames, :class:`~maniptrans.rl.ppo.PPO`
-prepares advantages and updates; every iteration logs every reward term, success rate, tracking errors
+prepares advantages and updates; every iteration logs every reward term, reached-end rate, tracking errors
 (E_j, E_ft), curriculum values and frames/s split into simulation, policy inference and update to TensorBoard,
 and shows a progress bar; checkpoints are written atomically and ``resume`` continues from the latest.
 """
@@ -208,7 +208,7 @@ class TimedPolicy(nn.Module):
 
 def evaluate(env_factory, actor, episodes: int) -> dict[str, float]:
     """Deterministic rollouts from the first frame of the sequences (``training=False`` env); means of E_j, E_ft
-    (cm) and the success rate."""
+    (cm) and the share of rollouts that reached the end of their reference (not Table 1's success)."""
     from tensordict.nn import InteractionType, set_interaction_type
 
     env = env_factory()
@@ -221,11 +221,11 @@ def evaluate(env_factory, actor, episodes: int) -> dict[str, float]:
     def mean(key):
         return float((nxt["info", key].squeeze(-1) * alive).sum() / alive.sum())
 
-    success = (nxt["info", "success"].squeeze(-1) & alive).any(-1).float().mean()
+    reached = (nxt["info", "reached_end"].squeeze(-1) & alive).any(-1).float().mean()
     out = {
         "E_j_cm": mean("joint_error") * 100,
         "E_ft_cm": mean("tip_error") * 100,
-        "success_rate": float(success),
+        "reached_end_rate": float(reached),
         "episodes": int(td.batch_size[0]),
         "frames_survived": float(alive.sum(-1).float().mean()),
     }
@@ -348,13 +348,13 @@ def train(
         nxt = batch["next"]
         mean_reward = float(nxt["reward"].mean())
         done = nxt["done"]
-        success = float(nxt["info", "success"][done].float().mean()) if done.any() else float("nan")
+        reached = float(nxt["info", "reached_end"][done].float().mean()) if done.any() else float("nan")
         # frames an episode lasted when it ended (the learning signal per-step rewards hide: longer episodes reach
         # harder frames)
         episode_frames = float(nxt["info", "episode_steps"][done].float().mean()) if done.any() else float("nan")
         last = {
             "reward": mean_reward,
-            "success_rate": success,
+            "reached_end_rate": reached,
             "E_j_cm": float(nxt["info", "joint_error"].mean()) * 100,
             "E_ft_cm": float(nxt["info", "tip_error"].mean()) * 100,
             "episode_frames": episode_frames,
@@ -384,7 +384,7 @@ def train(
         bar.update(batch.numel())
         bar.set_postfix(
             reward=f"{mean_reward:.3f}",
-            sr=f"{success:.2f}",
+            end=f"{reached:.2f}",
             ft=f"{last['E_ft_cm']:.2f}cm",
             fps=f"{ppo.state.frames / max(time.perf_counter() - start, 1e-9):.0f}",
         )
@@ -392,7 +392,7 @@ def train(
             ev = evaluate(eval_env_factory, policy.actor, stage_cfg.eval_episodes)
             for k, v in ev.items():
                 writer.add_scalar(f"eval/{k}", v, ppo.state.frames)
-            if first_success is None and ev["success_rate"] >= 1.0:
+            if first_success is None and ev["reached_end_rate"] >= 1.0:
                 first_success = {
                     "iteration": it,
                     "frames": ppo.state.frames,

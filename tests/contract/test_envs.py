@@ -107,7 +107,7 @@ def test_partial_reset_matches_a_full_recompute():
         got, want = out["observation", key], full["observation", key]
         assert torch.allclose(got[mask], want[mask], atol=1e-6), key
         assert torch.equal(got[~reset], before["observation", key][~reset]), key
-    assert (out["info", "episode_steps"][mask] == 0).all() and not out["info", "success"][mask].any()
+    assert (out["info", "episode_steps"][mask] == 0).all() and not out["info", "reached_end"][mask].any()
     assert (out["info", "frame"][mask] == env.t[mask, None]).all()
     assert (out["info", "frame"][~reset] == before["info", "frame"][~reset]).all()
     for key in full["reward_terms"].keys():  # zero at a reset, the others keep theirs

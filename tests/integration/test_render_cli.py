@@ -15,7 +15,7 @@ def test_render_stage_writes_video_and_plots(tmp_path):
     w = SummaryWriter(str(train_run / "tensorboard"))
     for i in range(3):
         w.add_scalar("train/reward", 0.1 * i, 1024 * (i + 1))
-        w.add_scalar("train/success_rate", 0.2 * i, 1024 * (i + 1))
+        w.add_scalar("train/reached_end_rate", 0.2 * i, 1024 * (i + 1))
     w.close()
     run_dir = tmp_path / "render"
     run_app(
