@@ -319,6 +319,9 @@ def run(cfg: DictConfig) -> dict[str, Any]:
     from maniptrans.validation import validate_config
 
     validate_config(cfg)
+    from maniptrans.sim.mujoco_log import route_mujoco_warnings
+
+    route_mujoco_warnings()  # into the run's log
 
     torch.manual_seed(cfg.seed)  # network initialisation and action sampling; envs seed from stage.env.seed
     if cfg.sim.threads:

@@ -515,6 +515,9 @@ class TrainStageConfig(StageConfig):
     early_stop: bool = True  # stop when the reward flattens (algo.early_stop_slope); the imitator stage: off
     eval_every: int | None = None  # iterations between deterministic evaluations (None: only initial and final)
     stop_on_success: bool = False  # end training at the first periodic evaluation where every rollout succeeds
+    # fail the run when more than this share of env steps diverged (reset and counted each time), checked from the
+    # fifth batch on: a few diverging envs are physics; a steady share is a broken input, model or setting
+    max_diverged_share: float = 0.02
 
 
 @dataclass

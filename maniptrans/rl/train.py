@@ -206,6 +206,23 @@ class TimedPolicy(nn.Module):
         return out
 
 
+class DivergenceError(RuntimeError):
+    """Too many simulation steps diverged for the run's results to mean anything."""
+
+
+def _check_divergence(diverged: int, frames: int, batch: int, stage_cfg) -> None:
+    limit = stage_cfg.get("max_diverged_share", None)
+    if limit is None or frames < 5 * batch:
+        return
+    share = diverged / max(frames, 1)
+    if share > limit:
+        raise DivergenceError(
+            f"{diverged} of {frames} env steps diverged ({share:.1%} > stage.max_diverged_share={limit}): the "
+            "physics is broken, not the policy; check the input for NaN or huge values, sim.timestep and the "
+            "hand model (MuJoCo's own warnings are in the run log)"
+        )
+
+
 def evaluate(env_factory, actor, episodes: int) -> dict[str, float]:
     """Deterministic rollouts from the first frame of the sequences (``training=False`` env); means of E_j, E_ft
     (cm) and the share of rollouts that reached the end of their reference (not Table 1's success)."""
@@ -381,6 +398,7 @@ def train(
                 "perf/share_update", t_phase.totals.get("update", 0.0) / max(elapsed, 1e-9), ppo.state.frames
             )
             writer.add_scalar("perf/diverged_total", env.diverged_total, ppo.state.frames)
+        _check_divergence(env.diverged_total, ppo.state.frames, batch.numel(), stage_cfg)
         bar.update(batch.numel())
         bar.set_postfix(
             reward=f"{mean_reward:.3f}",

@@ -16,6 +16,10 @@ import torch
 
 #: |qvel| above this (m/s or rad/s) counts as divergence
 MAX_QVEL = 1e4
+#: MuJoCo's warnings that mean the state or the command went bad (it then zeroes the control or resets the data)
+BAD_STATE_WARNINGS = tuple(
+    int(getattr(mujoco.mjtWarning, f"mjWARN_{k}")) for k in ("BADQPOS", "BADQVEL", "BADQACC", "BADCTRL")
+)
 #: simulation time given at a reset (s): MuJoCo's own reset after a bad state sets time to 0, which is then seen
 TIME_ORIGIN = 1.0
 

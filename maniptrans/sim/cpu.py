@@ -9,7 +9,7 @@ import mujoco.batch
 import numpy as np
 import torch
 
-from maniptrans.sim.backend import TIME_ORIGIN, SimBackend
+from maniptrans.sim.backend import BAD_STATE_WARNINGS, TIME_ORIGIN, SimBackend
 
 
 class CPUBackend(SimBackend):
@@ -66,14 +66,21 @@ class CPUBackend(SimBackend):
     time = property(lambda self: self._views["time"])
 
     def step(self, nsub: int = 1) -> torch.Tensor:
-        """See :meth:`SimBackend.step`; errors MuJoCo raises for some simulations mark them diverged."""
+        """See :meth:`SimBackend.step`; errors MuJoCo raises for some simulations, and its bad qpos/qvel/qacc/ctrl
+        warnings (after which it zeroes the control or resets the data and carries on), mark them diverged."""
         before = self.time.clone()
+        warned_before = self._bad_state_warnings()
         failed = torch.zeros(self.num_envs, dtype=torch.bool)
         try:
             self.batch.step(nstep=nsub, stage=mujoco.mjtStage.mjSTAGE_VEL)
         except mujoco.batch.SimulationError as e:
             failed[torch.as_tensor(np.asarray(e.ids), dtype=torch.long)] = True
-        return failed | self._diverged(before, nsub)
+        warned = self._bad_state_warnings() > warned_before
+        return failed | warned | self._diverged(before, nsub)
+
+    def _bad_state_warnings(self) -> torch.Tensor:
+        """``(N,)`` how many bad-state warnings MuJoCo has counted in each simulation (reset with it)."""
+        return torch.from_numpy(np.asarray(self.batch.warning)[:, list(BAD_STATE_WARNINGS), 1].sum(-1).astype(np.int64))
 
     def reset(self, ids: torch.Tensor, qpos: torch.Tensor, qvel: torch.Tensor) -> None:
         """See :meth:`SimBackend.reset`."""

@@ -46,3 +46,15 @@ def test_the_cli_refuses_before_retargeting(tmp_path):
     )
     assert proc.returncode != 0 and "sim.timestep=0.0: expected a positive value" in proc.stderr + proc.stdout
     assert not (tmp_path / "resolved_config.yaml").exists()
+
+
+def test_a_steady_share_of_diverging_steps_fails_the_run():
+    from omegaconf import OmegaConf
+
+    from maniptrans.rl.train import DivergenceError, _check_divergence
+
+    stage = OmegaConf.create({"max_diverged_share": 0.02})
+    _check_divergence(900, 4 * 1000, 1000, stage)  # too early to judge
+    _check_divergence(90, 5 * 1000, 1000, stage)  # 1.8%: physics happens
+    with pytest.raises(DivergenceError, match=r"463 of 5000 env steps diverged \(9.3% > stage.max_diverged_share"):
+        _check_divergence(463, 5 * 1000, 1000, stage)

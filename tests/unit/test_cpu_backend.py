@@ -29,3 +29,38 @@ def test_per_simulation_gravity_acts_from_the_next_step():
     assert torch.allclose(accel, gravity, rtol=1e-3, atol=1e-3), accel
     root = b.qpos[:, hand.qpos_root.start : hand.qpos_root.start + 3]
     assert (root - root0).abs().max() < 1e-3
+
+
+def test_nan_control_counts_as_divergence_in_that_simulation_only():
+    """MuJoCo zeroes a NaN control, warns and carries on, so the state stays finite: its warning marks it."""
+    scene = build_scene(load_embodiment("mano"), ("right",), [])
+    m = scene.model
+    b = CPUBackend(m, 3, nthread=1)
+    b.reset(torch.arange(3), torch.as_tensor(m.qpos0).repeat(3, 1), torch.zeros(3, m.nv, dtype=torch.float64))
+    assert not b.step(2).any()
+    b.ctrl[1, 0] = float("nan")
+    assert b.step(2).tolist() == [False, True, False]
+    assert torch.isfinite(b.qpos).all()  # nothing else would have seen it
+    b.reset(torch.tensor([1]), torch.as_tensor(m.qpos0)[None], torch.zeros(1, m.nv, dtype=torch.float64))
+    assert not b.step(2).any()  # the reset cleared it
+
+
+def test_mujoco_warnings_go_to_the_log_not_a_file(tmp_path, monkeypatch, caplog):
+    import mujoco
+
+    from maniptrans.sim.mujoco_log import route_mujoco_warnings
+
+    monkeypatch.chdir(tmp_path)
+    previous = mujoco.get_mju_user_warning()
+    try:
+        sink = route_mujoco_warnings()
+        assert route_mujoco_warnings() is sink
+        scene = build_scene(load_embodiment("mano"), ("right",), [])
+        b = CPUBackend(scene.model, 2, nthread=2)
+        b.ctrl[0, 0] = float("nan")
+        with caplog.at_level("WARNING", logger="maniptrans.mujoco"):
+            assert b.step(1).tolist() == [True, False]
+        assert "MuJoCo warning #1: Nan, Inf or huge value in CTRL" in caplog.text
+        assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
+    finally:
+        mujoco.set_mju_user_warning(previous)
