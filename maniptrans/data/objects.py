@@ -6,6 +6,7 @@ import hashlib
 import logging
 import os
 import warnings
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -111,10 +112,16 @@ def convex_parts(
     key = hashlib.sha1(mesh.vertices.tobytes() + mesh.faces.tobytes() + f"{max_hulls}-{threshold}".encode()).hexdigest()
     cached = cache_dir() / "coacd" / f"{key}.npz"
     if cached.exists():
-        data = np.load(cached)
-        return [trimesh.Trimesh(data[f"v{i}"], data[f"f{i}"]) for i in range(int(data["n"]))]
+        try:
+            with np.load(cached) as data:
+                return [trimesh.Trimesh(data[f"v{i}"], data[f"f{i}"]) for i in range(int(data["n"]))]
+        except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile) as e:
+            msg = f"{cached}: damaged convex-decomposition cache entry ({type(e).__name__}); recomputing"
+            warnings.warn(msg, stacklevel=2)
     try:
         import coacd
+
+        coacd.set_log_level("error")  # it logs ~20 info lines per mesh otherwise
 
         parts = coacd.run_coacd(
             coacd.Mesh(mesh.vertices, mesh.faces),
@@ -200,7 +207,13 @@ def repair_mesh(mesh: trimesh.Trimesh, source: str = "mesh") -> trimesh.Trimesh:
 
 def surface_samples(mesh: trimesh.Trimesh, n: int = 1000, seed: int = 0) -> np.ndarray:
     """``(n, 3)`` points spread evenly over the surface (deterministic for a seed)."""
-    pts, _ = trimesh.sample.sample_surface_even(mesh, n, seed=seed)
+    quiet = logging.getLogger("trimesh")
+    level = quiet.level
+    quiet.setLevel(logging.ERROR)  # "only got 626/1000 samples": expected, topped up below
+    try:
+        pts, _ = trimesh.sample.sample_surface_even(mesh, n, seed=seed)
+    finally:
+        quiet.setLevel(level)
     if len(pts) < n:  # even sampling may return fewer points; top up uniformly
         extra, _ = trimesh.sample.sample_surface(mesh, n - len(pts), seed=seed + 1)
         pts = np.concatenate([pts, extra])

@@ -72,3 +72,34 @@ def test_repair_closes_a_mesh_with_a_hole(tmp_path):
     holed.export(tmp_path / "holed.obj")
     assert not holed.is_watertight
     assert load_mesh(tmp_path / "holed.obj").is_watertight
+
+
+def test_damaged_convex_decomposition_cache_entry_is_recomputed(tmp_path, monkeypatch):
+    monkeypatch.setenv("MANIPTRANS_CACHE", str(tmp_path))
+    torus = trimesh.creation.torus(0.05, 0.015, major_sections=12, minor_sections=6)
+    first = convex_parts(torus, max_hulls=4)
+    (entry,) = (tmp_path / "coacd").glob("*.npz")
+    entry.write_bytes(b"")  # a writer killed mid-way, or a full disk
+    with pytest.warns(UserWarning, match=f"{entry.name}: damaged convex-decomposition cache entry"):
+        again = convex_parts(torus, max_hulls=4)
+    assert len(again) == len(first) and entry.stat().st_size > 0
+
+
+def test_surface_sampling_is_quiet_and_topped_up(caplog, monkeypatch):
+    """trimesh's even sampling can return fewer points and log "only got 626/1000 samples" (as some trimesh
+    versions do on real meshes): the shortfall is expected and topped up, so the message is noise."""
+    import logging
+
+    from maniptrans.data.objects import surface_samples
+
+    real = trimesh.sample.sample_surface_even
+
+    def short(mesh, count, **kw):
+        pts, faces = real(mesh, count, **kw)
+        logging.getLogger("trimesh").warning("only got %d/%d samples!", 626, count)
+        return pts[:626], faces[:626]
+
+    monkeypatch.setattr(trimesh.sample, "sample_surface_even", short)
+    with caplog.at_level("DEBUG"):
+        pts = surface_samples(make_mesh("box", [0.05, 0.05, 0.05]), 1000)
+    assert pts.shape == (1000, 3) and "samples" not in caplog.text
