@@ -58,3 +58,16 @@ def test_duplicate_registry_names_raise(tmp_path):
     conf = write_hand(tmp_path, name="shadow")
     with pytest.raises(ValueError, match="defined twice"):
         list_embodiments([conf])
+
+
+def test_licence_files_name_every_bundled_hand():
+    """The project licence and a NOTICE that names each bundled hand model's source and licence."""
+    from maniptrans.config import project_root
+
+    root = project_root()
+    assert "Apache License" in (root / "LICENSE").read_text() and "Version 2.0" in (root / "LICENSE").read_text()
+    notice = (root / "NOTICE").read_text()
+    hands = sorted(p.parent.name for p in (root / "embodiments").glob("*/right.urdf"))
+    assert hands, "no bundled hands found"
+    for hand in hands:
+        assert f"embodiments/{hand}:" in notice, hand
