@@ -224,6 +224,10 @@ class Hand:
         return torch.clamp(torch.zeros_like(lo), lo, hi)
 
 
+#: keys every embodiment YAML must set (the schema's MISSING fields)
+REQUIRED_KEYS = ("name", "right", "left", "root_body", "joints", "keypoints", "fingertips", "contact_bodies")
+
+
 class Embodiment:
     """A robot hand plugin: config plus both sides.
 
@@ -236,6 +240,13 @@ class Embodiment:
     def __init__(self, cfg: EmbodimentConfig | DictConfig, yaml_file: Path | str | None = None):
         self.cfg = cfg
         self.yaml_file = Path(yaml_file) if yaml_file is not None else None
+        if OmegaConf.is_config(cfg):
+            missing = [k for k in REQUIRED_KEYS if OmegaConf.is_missing(cfg, k)]
+            if missing:
+                raise EmbodimentError(
+                    f"{self.yaml_file or '<embodiment config>'}: missing required key(s) {missing}; an embodiment "
+                    f"YAML declares {list(REQUIRED_KEYS)} (see README 'Adding a hand')"
+                )
         self.name: str = cfg.name
 
     @functools.cached_property
@@ -275,6 +286,12 @@ class Embodiment:
             for k in g.keypoints:
                 if k not in KEYPOINT_NAMES:
                     problems.append(f"key 'reward_groups.{gname}.keypoints': '{k}' is not a keypoint name")
+        if len(cfg.contact_bodies) != len(FINGERS):
+            problems.append(
+                f"key 'contact_bodies': {len(cfg.contact_bodies)} entries; expected {len(FINGERS)}, one per finger "
+                f"{list(FINGERS)} (a hand with fewer fingers repeats a body for the missing ones, e.g. its last "
+                "finger's, as for 'fingertips')"
+            )
         for side, hand in self.hands.items():
             try:
                 m = hand.model

@@ -71,3 +71,23 @@ def test_licence_files_name_every_bundled_hand():
     assert hands, "no bundled hands found"
     for hand in hands:
         assert f"embodiments/{hand}:" in notice, hand
+
+
+@pytest.mark.parametrize("key", ["root_body", "contact_bodies"])
+def test_missing_required_key_names_the_file(tmp_path, key):
+    """Used to surface as a 30-line OmegaConf traceback at run time, without the file."""
+    conf = write_hand(tmp_path)
+    yaml = conf / "embodiment" / "tri.yaml"
+    text = yaml.read_text()
+    yaml.write_text("\n".join(line for line in text.splitlines() if not line.startswith(f"{key}:")) + "\n")
+    with pytest.raises(EmbodimentError, match=rf"tri\.yaml: missing required key\(s\) \['{key}'\]"):
+        load_embodiment_yaml(yaml)
+
+
+def test_contact_body_count_is_checked_at_load(tmp_path):
+    """Three entries used to pass, then crash the residual env with a reshape error."""
+    conf = write_hand(tmp_path)
+    yaml = conf / "embodiment" / "tri.yaml"
+    yaml.write_text(yaml.read_text().replace("contact_bodies: [a2, b2, c2, c2, c2]", "contact_bodies: [a2, b2, c2]"))
+    with pytest.raises(EmbodimentError, match=r"(?s)tri\.yaml.*'contact_bodies': 3 entries; expected 5"):
+        load_embodiment_yaml(yaml)
