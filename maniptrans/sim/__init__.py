@@ -20,5 +20,7 @@ def backend_class(name: str):
     module, cls = BACKENDS[name].split(":")
     try:
         return getattr(importlib.import_module(module), cls)
-    except ImportError as e:
+    except ModuleNotFoundError as e:
+        if e.name and e.name.split(".")[0] == "maniptrans":
+            raise  # our own module is missing: a broken install, not a missing extra
         raise ImportError(f"sim.backend={name} needs extra packages: pip install -e '.[gpu]' ({e})") from None
