@@ -66,10 +66,14 @@ class SideConfig:
     ``body_map`` renames bodies for this side (e.g. a left hand whose finger links are numbered in the other
     order); names not in it are used as written. ``mirror_offsets`` (x, y or z) reflects the local offsets of the
     keypoint map and fingertips across that link-frame axis for this side, for mirrored hands whose offsets are
-    declared once for the right side.
+    declared once for the right side. ``mirror_of`` (e.g. ``right``, with ``urdf`` left out) makes this side the
+    mirror image of that side's URDF, reflected across the plane normal to ``mirror_axis`` of its root frame (the
+    hand's thumb-to-pinky axis), generated once and cached: a new hand needs only its right URDF.
     """
 
-    urdf: str = MISSING
+    urdf: str | None = None
+    mirror_of: str | None = None
+    mirror_axis: str = "y"
     prefix: str = ""
     body_map: dict[str, str] = field(default_factory=dict)  # this side's name for a body named in the YAML
     mirror_offsets: str | None = None

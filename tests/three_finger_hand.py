@@ -4,49 +4,58 @@ from __future__ import annotations
 
 from pathlib import Path
 
-FINGERS = {"a": (0.03, 0.02, 0.0), "b": (0.03, -0.02, 0.01), "c": (0.03, -0.02, -0.01)}
+#: finger -> knuckle position in the palm frame (m). The palm frame is MANO's right-hand wrist frame (fingers
+#: along -x, palm facing -y, index on the +z side), so the right side needs no wrist rotation; flexion is about +z,
+#: curling the fingers towards the palm (-y). a: thumb, b: index, c: middle.
+FINGERS = {"a": (-0.02, -0.02, 0.03), "b": (-0.06, 0.0, 0.01), "c": (-0.06, 0.0, -0.01)}
 
 
 def urdf_text(name: str = "tri") -> str:
     links = [
-        '<link name="palm"><inertial><mass value="0.2"/><inertia ixx="1e-4" iyy="1e-4" izz="1e-4" '
-        'ixy="0" ixz="0" iyz="0"/></inertial><collision><geometry><box size="0.06 0.05 0.02"/></geometry>'
-        "</collision></link>"
+        '<link name="palm"><inertial><origin xyz="-0.03 0 0"/><mass value="0.2"/><inertia ixx="1e-4" iyy="1e-4" '
+        'izz="1e-4" ixy="0" ixz="0" iyz="0"/></inertial><collision><origin xyz="-0.03 0 0"/><geometry>'
+        '<box size="0.06 0.02 0.05"/></geometry></collision></link>'
     ]
     joints = []
     for f, (x, y, z) in FINGERS.items():
         parent = "palm"
-        for k, (origin, lo, hi) in enumerate([((x, y, z), -0.3, 1.2), ((0.03, 0, 0), 0.0, 1.5)]):
+        for k, (origin, lo, hi) in enumerate([((x, y, z), -0.3, 1.2), ((-0.03, 0, 0), 0.0, 1.5)]):
             link = f"{f}{k + 1}"
             links.append(
-                f'<link name="{link}"><inertial><origin xyz="0.015 0 0"/><mass value="0.02"/>'
+                f'<link name="{link}"><inertial><origin xyz="-0.015 0 0"/><mass value="0.02"/>'
                 '<inertia ixx="1e-6" iyy="2e-6" izz="2e-6" ixy="0" ixz="0" iyz="0"/></inertial><collision>'
-                '<origin xyz="0.015 0 0" rpy="0 1.5708 0"/><geometry><capsule radius="0.007" length="0.02"/>'
+                '<origin xyz="-0.015 0 0" rpy="0 1.5708 0"/><geometry><capsule radius="0.007" length="0.02"/>'
                 "</geometry></collision></link>"
             )
             joints.append(
                 f'<joint name="{f}_j{k + 1}" type="revolute"><parent link="{parent}"/><child link="{link}"/>'
-                f'<origin xyz="{origin[0]} {origin[1]} {origin[2]}"/><axis xyz="0 1 0"/>'
+                f'<origin xyz="{origin[0]} {origin[1]} {origin[2]}"/><axis xyz="0 0 1"/>'
                 f'<limit lower="{lo}" upper="{hi}" effort="5" velocity="10"/></joint>'
             )
             parent = link
         links.append(f'<link name="{f}_tip"/>')
         joints.append(
             f'<joint name="{f}_tip_joint" type="fixed"><parent link="{f}2"/><child link="{f}_tip"/>'
-            '<origin xyz="0.03 0 0"/></joint>'
+            '<origin xyz="-0.03 0 0"/></joint>'
         )
-    return f'<?xml version="1.0"?>\n<robot name="{name}">' + "".join(links + joints) + "</robot>\n"
+    return f'<?xml version="1.0"?>\n<robot name="{name}_right">' + "".join(links + joints) + "</robot>\n"
 
 
-def yaml_text(name: str = "tri", body_typo: bool = False) -> str:
+def yaml_text(name: str = "tri", body_typo: bool = False, mirror_left: bool = False) -> str:
+    """The hand's YAML; ``mirror_left``: the left side is the right URDF mirrored (no left URDF at all)."""
     first = "a1x" if body_typo else "a1"
+    left = (
+        "{mirror_of: right, mirror_axis: x, mirror_offsets: x}"  # MANO's left hand is its right one mirrored in x
+        if mirror_left
+        else f"{{urdf: embodiments/{name}/right.urdf, wrist_rotation: [{{axis: y, deg: 180}}]}}"
+    )
     return f"""defaults:
   - embodiment_schema
   - _self_
 
 name: {name}
 right: {{urdf: embodiments/{name}/right.urdf}}
-left: {{urdf: embodiments/{name}/right.urdf, wrist_rotation: [{{axis: z, deg: 180}}]}}
+left: {left}
 root_body: palm
 joints: [a_j1, a_j2, b_j1, b_j2, c_j1, c_j2]
 keypoints:
@@ -84,7 +93,7 @@ reward_groups:
 """
 
 
-def write_hand(project: Path, name: str = "tri", body_typo: bool = False) -> Path:
+def write_hand(project: Path, name: str = "tri", body_typo: bool = False, mirror_left: bool = False) -> Path:
     """Write ``<project>/conf/embodiment/<name>.yaml`` and ``<project>/embodiments/<name>/right.urdf``.
 
     Returns:
@@ -93,5 +102,5 @@ def write_hand(project: Path, name: str = "tri", body_typo: bool = False) -> Pat
     (project / "conf" / "embodiment").mkdir(parents=True, exist_ok=True)
     (project / "embodiments" / name).mkdir(parents=True, exist_ok=True)
     (project / "embodiments" / name / "right.urdf").write_text(urdf_text(name))
-    (project / "conf" / "embodiment" / f"{name}.yaml").write_text(yaml_text(name, body_typo))
+    (project / "conf" / "embodiment" / f"{name}.yaml").write_text(yaml_text(name, body_typo, mirror_left))
     return project / "conf"

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import difflib
 import functools
+import hashlib
 from pathlib import Path
 
 import mujoco
@@ -47,6 +48,19 @@ def resolve_asset(path: str, yaml_file: Path | None) -> Path:
     raise FileNotFoundError(f"{path} not found; looked in: " + ", ".join(str(b) for b in bases))
 
 
+def mirrored_urdf(path: Path, axis: str) -> Path:
+    """The mirror image of URDF ``path`` across ``axis`` (:func:`~maniptrans.embodiments.urdf_tools.
+    mirror_urdf_file`), generated once into the cache folder, keyed by the file's bytes and the axis."""
+    from maniptrans.data.objects import cache_dir
+    from maniptrans.embodiments.urdf_tools import mirror_urdf_file
+
+    digest = hashlib.sha1(path.read_bytes() + axis.encode()).hexdigest()[:16]
+    out = cache_dir() / "mirrored_hands" / digest / f"{path.stem}_mirrored_{axis}.urdf"
+    if not out.is_file():
+        mirror_urdf_file(path, out, axis)
+    return out
+
+
 class Hand:
     """One side of an embodiment: compiled MuJoCo model, joint limits and batched keypoint kinematics.
 
@@ -63,12 +77,35 @@ class Hand:
         self.side_cfg: SideConfig = cfg[side]
         self.prefix = self.side_cfg.prefix
         self.yaml_file = yaml_file
-        try:
-            self.urdf_path = resolve_asset(self.side_cfg.urdf, yaml_file)
-        except FileNotFoundError as e:
-            raise EmbodimentError(f"{yaml_file}: key '{side}.urdf': {e}") from None
+        self.urdf_path = self._urdf_path(cfg, side, yaml_file)
         self.root_body = self.prefix + cfg.root_body
         self.joint_names = [self.prefix + j for j in cfg.joints]
+
+    @staticmethod
+    def _urdf_path(cfg: EmbodimentConfig, side: str, yaml_file: Path | None) -> Path:
+        side_cfg = cfg[side]
+        mirror_of = side_cfg.get("mirror_of", None)
+        if (side_cfg.urdf is None) == (mirror_of is None):
+            raise EmbodimentError(
+                f"{yaml_file}: key '{side}': set exactly one of 'urdf' (a file) and 'mirror_of' (the other side, "
+                f"mirrored); got urdf={side_cfg.urdf!r}, mirror_of={mirror_of!r}"
+            )
+        key = f"{side}.urdf" if mirror_of is None else f"{mirror_of}.urdf"
+        if mirror_of is not None and (mirror_of not in SIDES or mirror_of == side or cfg[mirror_of].urdf is None):
+            raise EmbodimentError(
+                f"{yaml_file}: key '{side}.mirror_of': expected the other side, which must have a 'urdf'; got "
+                f"{mirror_of!r}"
+            )
+        try:
+            path = resolve_asset(cfg[mirror_of or side].urdf, yaml_file)
+        except FileNotFoundError as e:
+            raise EmbodimentError(f"{yaml_file}: key '{key}': {e}") from None
+        if mirror_of is None:
+            return path
+        axis = side_cfg.mirror_axis
+        if axis not in ("x", "y", "z"):
+            raise EmbodimentError(f"{yaml_file}: key '{side}.mirror_axis': expected x, y or z, got {axis!r}")
+        return mirrored_urdf(path, axis)
 
     def name(self, local: str) -> str:
         """Full body/joint name for a name written without the side prefix (after this side's ``body_map``)."""

@@ -428,3 +428,104 @@ def write_urdf(model: RobotModel, path: str | Path, header: str = "", fusestatic
     tmp = temp_path(path)
     tmp.write_text('<?xml version="1.0"?>\n' + text + "\n")
     tmp.replace(path)
+
+
+def _mirror_origin(el: ET.Element, M: np.ndarray) -> None:
+    xyz = [float(v) for v in el.get("xyz", "0 0 0").split()]
+    rpy = [float(v) for v in el.get("rpy", "0 0 0").split()]
+    xyz2, rpy2 = matrix_to_origin(M @ origin_matrix(xyz, rpy) @ M)
+    el.set("xyz", _fmt(xyz2))
+    el.set("rpy", _fmt(rpy2))
+
+
+def mirror_urdf_file(src: str | Path, dst: str | Path, axis: str = "y", rename: dict[str, str] | None = None) -> Path:
+    """Write the mirror image of a URDF: reflected across the plane through its root normal to ``axis``.
+
+    Unlike :func:`mirror_model` this works on the file itself, so nothing is refitted or dropped: every origin
+    (joints, inertials, visuals, collisions) becomes ``M T M``, joint axes ``-M a`` (pseudo-vectors, so equal
+    angles give mirrored poses and the limits stay), inertia tensors ``M I M``; primitive shapes (box, cylinder,
+    sphere, capsule) are symmetric and stay; mesh files are reflected into new files (faces reversed so normals
+    point out) next to ``dst``. Masses, limits, dynamics and names are kept, except for ``rename``'s substring
+    replacements (applied to the robot, link and joint names) and a robot name with ``right`` in it, which
+    becomes ``left``.
+
+    Args:
+        src: the URDF to mirror (meshes resolved relative to it).
+        dst: where to write the mirrored URDF.
+        axis: normal of the mirror plane in the root link's frame: the hand's lateral (thumb-to-pinky) axis
+            for a left hand from a right one.
+        rename: substring replacements for names, e.g. ``{"R_": "L_"}``.
+
+    Returns:
+        ``dst``.
+    """
+    if axis not in MIRROR_AXES:
+        raise ValueError(f"mirror axis must be x, y or z, got {axis!r}")
+    src, dst = Path(src), Path(dst)
+    M = np.eye(4)
+    M[MIRROR_AXES[axis], MIRROR_AXES[axis]] = -1.0
+    tree = ET.parse(src)
+    robot = tree.getroot()
+
+    def nm(s: str) -> str:
+        for a, b in (rename or {}).items():
+            s = s.replace(a, b)
+        return s
+
+    name = nm(robot.get("name", "robot"))
+    robot.set("name", name.replace("right", "left").replace("Right", "Left") if "ight" in name else name + "_left")
+    dst.parent.mkdir(parents=True, exist_ok=True)
+    for link in robot.iter("link"):
+        link.set("name", nm(link.get("name")))
+        for part in (*link.findall("inertial"), *link.findall("visual"), *link.findall("collision")):
+            origin = part.find("origin")
+            if origin is not None:
+                _mirror_origin(origin, M)
+        inertia = link.find("inertial/inertia")
+        if inertia is not None:
+            g = {k: float(inertia.get(k, 0.0)) for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
+            I = np.array(
+                [[g["ixx"], g["ixy"], g["ixz"]], [g["ixy"], g["iyy"], g["iyz"]], [g["ixz"], g["iyz"], g["izz"]]]
+            )
+            I = M[:3, :3] @ I @ M[:3, :3]
+            for k, (i, j) in {
+                "ixx": (0, 0),
+                "ixy": (0, 1),
+                "ixz": (0, 2),
+                "iyy": (1, 1),
+                "iyz": (1, 2),
+                "izz": (2, 2),
+            }.items():
+                inertia.set(k, _fmt([I[i, j]]))
+        for mesh in link.iter("mesh"):
+            path = Path(_resolve_mesh(src.parent, mesh.get("filename")))
+            out = (
+                dst.parent / f"{path.stem}_mirrored_{axis}{path.suffix if path.suffix in ('.obj', '.stl') else '.obj'}"
+            )
+            m = trimesh.load(path, force="mesh", process=False)
+            m.vertices = np.asarray(m.vertices) @ M[:3, :3]
+            m.faces = np.asarray(m.faces)[:, ::-1]
+            tmp = temp_path(out, keep_suffix=True)
+            m.export(tmp)
+            tmp.replace(out)
+            mesh.set("filename", out.name)
+    for joint in robot.iter("joint"):
+        joint.set("name", nm(joint.get("name")))
+        for tag in ("parent", "child"):
+            el = joint.find(tag)
+            if el is not None:
+                el.set("link", nm(el.get("link")))
+        origin = joint.find("origin")
+        if origin is not None:
+            _mirror_origin(origin, M)
+        ax = joint.find("axis")
+        if ax is not None:
+            a = np.array([float(v) for v in ax.get("xyz", "1 0 0").split()])
+            ax.set("xyz", _fmt(-M[:3, :3] @ a))
+        mimic = joint.find("mimic")
+        if mimic is not None:
+            mimic.set("joint", nm(mimic.get("joint")))
+    tmp = temp_path(dst)
+    tree.write(tmp, xml_declaration=True, encoding="unicode")
+    tmp.replace(dst)
+    return dst

@@ -15,10 +15,15 @@ EMBODIMENTS = sorted(list_embodiments())
 
 
 def compose_cfg(overrides):
+    """The app config, with the config roots of $MANIPTRANS_CONF_DIRS on Hydra's search path (users' own hands)."""
+    from maniptrans.embodiments.registry import env_conf_dirs
+
     register_configs()
     GlobalHydra.instance().clear()
+    extra = [f"file://{p.resolve()}" for p in env_conf_dirs()]
+    search = [f"hydra.searchpath=[{','.join(extra)}]"] if extra else []
     with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
-        return compose(config_name="config", overrides=overrides)
+        return compose(config_name="config", overrides=[*search, *overrides])
 
 
 def test_all_four_hands_registered():
@@ -56,7 +61,7 @@ def test_compose_validate_build_and_step(name):
 def test_collision_filtering(name):
     """Hand-object, object-table, hand-table collide; hand-hand never; self-collision as declared."""
     cfg = compose_cfg([f"embodiment={name}"])
-    emb = Embodiment(cfg.embodiment).validate()
+    emb = Embodiment(cfg.embodiment, list_embodiments()[name]).validate()
     box = RigidObject.from_mesh("box", make_mesh("box", [0.05, 0.05, 0.08]))
     m = build_scene(emb, ("right", "left"), [box], cfg.sim).model
 

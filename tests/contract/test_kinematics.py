@@ -49,12 +49,17 @@ def test_wrist_alignment_puts_hand_in_mano_frame(name, side):
     hand = load_embodiment(name).hand(side)
     q = hand.default_pose()[None]
     kp = hand.keypoints_at_wrist(q, torch.zeros(1, 3), torch.tensor([[1.0, 0, 0, 0]]))[0]
-    fingers = torch.nn.functional.normalize(kp[12] - kp[0], dim=0)
-    across = torch.nn.functional.normalize(kp[5] - kp[17], dim=0)
+    mapped = hand.keypoint_mask
+    # a hand with fewer fingers maps no body to the pinky (or ring): use its outermost mapped knuckle and the
+    # middle finger's tip, or the index's, so that the directions are never NaN
+    outer = next(k for k in (17, 13, 9) if mapped[k])
+    tip = next(k for k in (12, 8) if mapped[k])
+    fingers = torch.nn.functional.normalize(kp[tip] - kp[0], dim=0)
+    across = torch.nn.functional.normalize(kp[5] - kp[outer], dim=0)
     sign = -1.0 if side == "right" else 1.0
     assert fingers[0] * sign > 0.9, fingers
     assert across[2] > 0.85, across
-    normal = torch.nn.functional.normalize(torch.linalg.cross(kp[5] - kp[0], kp[17] - kp[0]), dim=0)
+    normal = torch.nn.functional.normalize(torch.linalg.cross(kp[5] - kp[0], kp[outer] - kp[0]), dim=0)
     assert normal[1] * sign > 0.9, normal  # palm towards -y (the cross product flips for a mirrored hand)
     # the wrist keypoint lies near the human wrist (within a palm's length)
     assert kp[0].norm() < 0.05

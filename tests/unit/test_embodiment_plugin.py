@@ -91,3 +91,30 @@ def test_contact_body_count_is_checked_at_load(tmp_path):
     yaml.write_text(yaml.read_text().replace("contact_bodies: [a2, b2, c2, c2, c2]", "contact_bodies: [a2, b2, c2]"))
     with pytest.raises(EmbodimentError, match=r"(?s)tri\.yaml.*'contact_bodies': 3 entries; expected 5"):
         load_embodiment_yaml(yaml)
+
+
+def test_left_hand_mirrored_from_the_right_urdf_by_yaml_alone(tmp_path, monkeypatch):
+    """``left: {mirror_of: right, mirror_axis: x}``: no left URDF and no Python; the left hand is the right one
+    reflected (same joint angles, reflected keypoints), with the right one's masses."""
+    import torch
+
+    monkeypatch.setenv("MANIPTRANS_CACHE", str(tmp_path / "cache"))
+    conf = write_hand(tmp_path, mirror_left=True)
+    assert not (tmp_path / "embodiments" / "tri" / "left.urdf").exists()
+    emb = load_embodiment("tri", [conf])
+    right, left = emb.hand("right"), emb.hand("left")
+    assert left.urdf_path.parent.parent == tmp_path / "cache" / "mirrored_hands"
+    q = right.joint_limits.mean(-1)[None]
+    kr, kl = right.keypoints(q)[0], left.keypoints(q)[0]
+    mask = right.keypoint_mask
+    assert torch.allclose(kl[mask], kr[mask] * torch.tensor([-1.0, 1.0, 1.0]), atol=1e-6)
+    assert abs(left.mass - right.mass) < 1e-9
+    build_scene(emb, ("right", "left"))  # both compile together
+
+
+def test_mirror_of_needs_the_other_side(tmp_path):
+    conf = write_hand(tmp_path, mirror_left=True)
+    yaml = conf / "embodiment" / "tri.yaml"
+    yaml.write_text(yaml.read_text().replace("mirror_of: right", "mirror_of: left"))
+    with pytest.raises(EmbodimentError, match=r"tri\.yaml: key 'left.mirror_of': expected the other side"):
+        load_embodiment_yaml(yaml)

@@ -75,3 +75,68 @@ def test_mirrored_hand_is_reflection(tmp_path):
 def test_write_urdf_leaves_no_temporary(tmp_path):
     write_urdf(build_mano_model(*_mano_skeleton()), tmp_path / "hand.urdf")
     assert [p.name for p in tmp_path.iterdir()] == ["hand.urdf"]
+
+
+def _mujoco_fk(path, q: dict, mesh_dir=None):
+    import mujoco
+
+    spec = mujoco.MjSpec.from_file(str(path))
+    spec.compiler.fusestatic = False
+    spec.compiler.balanceinertia = True
+    m = spec.compile()
+    d = mujoco.MjData(m)
+    for name, v in q.items():
+        d.qpos[m.jnt_qposadr[m.joint(name).id]] = v
+    mujoco.mj_kinematics(m, d)
+    bodies = {m.body(i).name: i for i in range(1, m.nbody)}
+    return m, d, bodies
+
+
+def test_urdf_file_mirror_is_an_exact_reflection(tmp_path):
+    """The project's Inspire right hand mirrored in y: for the same joint angles every body sits at the reflected
+    position, masses are kept, capsules stay capsules, and the robot is named as a left hand."""
+    from maniptrans.config import project_root
+    from maniptrans.embodiments.urdf_tools import mirror_urdf_file
+
+    src = project_root() / "embodiments" / "inspire" / "right.urdf"
+    dst = mirror_urdf_file(src, tmp_path / "left.urdf", axis="y")
+    mr, dr, br = _mujoco_fk(src, {})
+    rng = np.random.default_rng(0)
+    for _ in range(5):
+        q = {}
+        for j in range(mr.njnt):
+            lo, hi = mr.jnt_range[j]
+            q[mr.joint(j).name] = float(rng.uniform(lo, hi))
+        mr, dr, br = _mujoco_fk(src, q)
+        ml, dl, bl = _mujoco_fk(dst, q)
+        assert set(br) == set(bl)
+        for name, i in br.items():
+            assert np.allclose(dl.xpos[bl[name]], dr.xpos[i] * [1, -1, 1], atol=1e-9), name
+    assert np.allclose(ml.body_mass, mr.body_mass) and np.allclose(ml.body_inertia, mr.body_inertia)
+    assert (ml.geom_type == mr.geom_type).all()  # no refitting
+    text = dst.read_text()
+    assert "capsule" in text and "right" not in ET_robot_name(dst)
+
+
+def ET_robot_name(path):
+    import xml.etree.ElementTree as ET
+
+    return ET.parse(path).getroot().get("name")
+
+
+def test_urdf_file_mirror_reflects_meshes(tmp_path):
+    from maniptrans.embodiments.urdf_tools import mirror_urdf_file
+
+    mesh = trimesh.creation.box(extents=[0.04, 0.02, 0.01])
+    mesh.apply_translation([0.0, 0.03, 0.0])  # off-centre in y
+    mesh.export(tmp_path / "part.obj")
+    (tmp_path / "r.urdf").write_text(
+        '<?xml version="1.0"?><robot name="right_thing"><link name="base"><inertial><mass value="0.1"/>'
+        '<inertia ixx="1e-4" ixy="2e-5" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial><collision>'
+        '<geometry><mesh filename="part.obj"/></geometry></collision></link></robot>'
+    )
+    out = mirror_urdf_file(tmp_path / "r.urdf", tmp_path / "out" / "l.urdf", axis="y")
+    assert ET_robot_name(out) == "left_thing"
+    mirrored = trimesh.load(tmp_path / "out" / "part_mirrored_y.obj", force="mesh")
+    assert np.allclose(mirrored.bounds[:, 1], [-0.04, -0.02]) and mirrored.volume > 0  # reflected, normals out
+    assert 'ixy="-2e-05"' in out.read_text()
