@@ -151,3 +151,57 @@ def test_runs_started_together_keep_separate_dirs_under_the_working_directory(tm
     pids = {p.parent.name.rsplit("-", 1)[-1] for p in results}
     assert len(pids) == 2 and {str(p.pid) for p in procs} == pids
     print("run dirs:", [p.parent.name for p in results], "start seconds:", times)
+
+
+def test_three_finger_hand_by_yaml_and_right_urdf_only(tmp_path):
+    """A user's three-finger hand, right URDF only (the left mirrored by the YAML): its contract tests pass, and
+    a short imitator run and a residual run on that imitator complete through the app."""
+    conf = write_hand(tmp_path / "myproject", mirror_left=True)
+    assert not (tmp_path / "myproject" / "embodiments" / "tri" / "left.urdf").exists()
+    env = {**os.environ, "MANIPTRANS_CONF_DIRS": str(conf), "MANIPTRANS_CACHE": str(tmp_path / "cache")}
+    root = Path(__file__).resolve().parents[2]
+    contract = subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/contract", "-k", "tri"],
+        cwd=root,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=1800,
+    )
+    assert contract.returncode == 0 and " passed" in contract.stdout, contract.stdout[-3000:]
+    base = ["embodiment=tri", f"hydra.searchpath=[file://{conf}]", "sim.threads=1", "logger.progress=false"]
+    small = ["stage.env.num_envs=16", "algo.horizon=16", "algo.minibatch_size=128", "stage.total_frames=1024"]
+    imitator = tmp_path / "imitator"
+    run_app(
+        [
+            *base,
+            *small,
+            "stage=imitator",
+            "data=synthetic",
+            "data.kind=hand_only",
+            "data.num_sequences=2",
+            "data.seconds=1.0",
+            "stage.side=right",
+            f"hydra.run.dir={imitator}",
+        ],
+        cwd=tmp_path,
+        timeout=1800,
+    )
+    ckpt = json.loads((imitator / "result.json").read_text())["checkpoint"]
+    residual = tmp_path / "residual"
+    run_app(
+        [
+            *base,
+            *small,
+            "stage=residual",
+            "data=synthetic",
+            "data.num_sequences=1",
+            "data.seconds=1.5",
+            f"stage.imitator_ckpt.right={ckpt}",
+            f"hydra.run.dir={residual}",
+        ],
+        cwd=tmp_path,
+        timeout=1800,
+    )
+    result = json.loads((residual / "result.json").read_text())
+    assert result["frames"] >= 1024 and result["diverged_envs"] == 0
