@@ -25,5 +25,15 @@ def main(cfg: DictConfig) -> None:
     run(cfg)
 
 
-if __name__ == "__main__":
+def cli() -> None:
+    """The console entry point: ``stage.resume=<dir>|last`` continues that run in its own dir, then the app."""
+    import sys
+
+    from maniptrans.resume import resume_overrides
+
+    sys.argv[1:] = resume_overrides(sys.argv[1:])
     main()
+
+
+if __name__ == "__main__":
+    cli()

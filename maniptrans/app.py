@@ -330,6 +330,10 @@ def run(cfg: DictConfig) -> dict[str, Any]:
 
     run_dir = Path(HydraConfig.get().runtime.output_dir) if HydraConfig.initialized() else Path.cwd()
     run_dir.mkdir(parents=True, exist_ok=True)
+    if cfg.stage.get("resume") and (run_dir / "resolved_config.yaml").is_file():
+        from maniptrans.resume import check_resume_config
+
+        check_resume_config(run_dir, cfg)
     OmegaConf.save(cfg, run_dir / "resolved_config.yaml", resolve=True)
     name = cfg.stage.name
     if name not in STAGES:

@@ -511,7 +511,10 @@ class TrainStageConfig(StageConfig):
 
     total_frames: int = 200_000
     checkpoint_every: int = 20  # iterations
-    resume: bool = False  # continue from the latest checkpoint in ``checkpoint_dir``
+    # continue a run in place: a run directory, or ``last`` (the newest run of this stage and hand under outputs/);
+    # frames, optimiser, curriculum, RNG and TensorBoard step carry on from its latest readable checkpoint, and a
+    # config that differs in anything but stage.total_frames is refused (see maniptrans/resume.py)
+    resume: str | None = None
     checkpoint_dir: str = "checkpoints"  # relative to the run directory, or absolute
     env: EnvConfig = field(default_factory=EnvConfig)
     eval_episodes: int = 4

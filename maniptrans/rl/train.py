@@ -24,7 +24,7 @@ from torch.utils.tensorboard import SummaryWriter
 from tqdm import tqdm
 
 from maniptrans.envs.tracking import TrackingEnv
-from maniptrans.rl.checkpoint import latest_checkpoint, load_checkpoint, save_checkpoint
+from maniptrans.rl.checkpoint import PATTERN, load_checkpoint, save_checkpoint
 from maniptrans.rl.networks import (
     GaussianPolicyNet,
     NormalizedInput,
@@ -206,6 +206,24 @@ class TimedPolicy(nn.Module):
         return out
 
 
+def _readable_checkpoint(directory: Path) -> tuple[Path, dict] | None:
+    """The newest checkpoint in ``directory`` that loads, with its payload; a damaged newer one (a kill during a
+    write that bypassed the atomic rename, a full disk) is skipped with a warning."""
+    found = sorted(
+        (int(m.group(1)), p)
+        for p in (directory.iterdir() if directory.is_dir() else [])
+        if (m := PATTERN.search(p.name))
+    )
+    for _, path in reversed(found):
+        try:
+            return path, load_checkpoint(path)
+        except Exception as e:  # torch raises several kinds on a truncated zip
+            log.warning(
+                "checkpoint %s is unreadable (%s: %s); falling back to the previous one", path, type(e).__name__, e
+            )
+    return None
+
+
 class DivergenceError(RuntimeError):
     """Too many simulation steps diverged for the run's results to mean anything."""
 
@@ -296,14 +314,17 @@ def train(
         algo_cfg,
         obs_keys(policy.groups),
     )
-    if stage_cfg.resume and (latest := latest_checkpoint(ckpt_dir)) is not None:
-        ck = load_checkpoint(latest)
+    if stage_cfg.resume and (found := _readable_checkpoint(ckpt_dir)) is not None:
+        latest, ck = found
         policy.actor_net.load_state_dict(ck["actor_net"])
         policy.critic_net.load_state_dict(ck["critic_net"])
         policy.value_norm.load_state_dict(ck["value_norm"])
         ppo.optim.load_state_dict(ck["optim"])
         ppo.state.__dict__.update(ck["ppo_state"])
         env.curriculum.frames = ck.get("curriculum_frames", 0)
+        if "rng" in ck:  # action sampling and the env's resets continue their random streams
+            torch.set_rng_state(ck["rng"]["torch"])
+            env.generator.set_state(ck["rng"]["env"])
         log.info("resumed from %s (iteration %d, %d frames)", latest, ppo.state.iteration, ppo.state.frames)
     if eval_env_factory is not None:  # one evaluation env, reused (building one costs more than its rollout)
         eval_env = eval_env_factory()
@@ -317,12 +338,19 @@ def train(
         ppo.warm_up_normalizer(env, algo_cfg.horizon)
         env.curriculum.frames = 0
     frames_per_batch = env.cfg.num_envs * algo_cfg.horizon
-    remaining = max(stage_cfg.total_frames - ppo.state.frames, frames_per_batch)
+    # whole batches up to the budget; a finished run gets none (a resumed one is not extended by a stray batch)
+    remaining = max(stage_cfg.total_frames - ppo.state.frames, 0)
+    remaining = -(-remaining // frames_per_batch) * frames_per_batch
     timer: dict[str, float] = {}
-    collector = hydra.utils.instantiate(collector_cfg.collector)(
-        env, TimedPolicy(policy.actor, timer), frames_per_batch=frames_per_batch, total_frames=remaining
+    collector = (
+        hydra.utils.instantiate(collector_cfg.collector)(
+            env, TimedPolicy(policy.actor, timer), frames_per_batch=frames_per_batch, total_frames=remaining
+        )
+        if remaining
+        else []
     )
-    writer = SummaryWriter(str(run_dir / "tensorboard"))
+    # purge_step: TensorBoard drops what a killed run logged after its last checkpoint, so the log stays one line
+    writer = SummaryWriter(str(run_dir / "tensorboard"), purge_step=ppo.state.frames + 1 if ppo.state.frames else None)
     payload = lambda: {  # noqa: E731
         "format": "maniptrans-checkpoint",
         "meta": {
@@ -340,6 +368,7 @@ def train(
         "optim": ppo.optim.state_dict(),
         "ppo_state": dict(ppo.state.__dict__),
         "curriculum_frames": env.curriculum.frames,
+        "rng": {"torch": torch.get_rng_state(), "env": env.generator.get_state()},
         "config": resolved_cfg,
     }
     bar = tqdm(
@@ -427,7 +456,8 @@ def train(
             stopped_early = True
             break
     bar.close()
-    collector.shutdown()
+    if remaining:
+        collector.shutdown()
     final = save_checkpoint(ckpt_dir / f"ckpt_{ppo.state.iteration:06d}.pt", payload())
     wall = time.perf_counter() - start
     result = {
