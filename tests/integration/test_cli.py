@@ -18,7 +18,7 @@ SHADOW_JOINTS = (
 )
 
 
-def run_app(args, cwd, check=True, timeout=300):
+def run_app(args, cwd, check=True, timeout=1800):  # a hang guard, several times the slowest measured run
     env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl"), "HYDRA_FULL_ERROR": "0"}
     proc = subprocess.run(
         [sys.executable, "-m", "maniptrans", *args],
@@ -74,7 +74,7 @@ def test_console_script_is_installed(tmp_path):
     exe = shutil.which("maniptrans") or str(Path(sys.executable).parent / "maniptrans")
     if not Path(exe).exists():
         pytest.skip("package not installed with its console script")
-    proc = subprocess.run([exe, "--cfg", "job"], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    proc = subprocess.run([exe, "--cfg", "job"], cwd=tmp_path, capture_output=True, text=True, timeout=900)
     assert proc.returncode == 0 and "embodiment:" in proc.stdout
 
 

@@ -25,7 +25,7 @@ def test_imitator_lowers_fingertip_error_on_synthetic_hand_only_data(tmp_path):
             f"hydra.run.dir={run_dir}",
         ],
         cwd=tmp_path,
-        timeout=1200,
+        timeout=3600,  # a hang guard
     )
     result = json.loads((run_dir / "result.json").read_text())
     before, after = result["eval_initial"], result["eval"]

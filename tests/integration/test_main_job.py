@@ -20,7 +20,7 @@ def test_main_job_transfers_the_bundled_sample_and_writes_every_output(tmp_path)
             f"hydra.run.dir={run_dir}",
         ],
         cwd=tmp_path,
-        timeout=600,
+        timeout=2400,  # a hang guard (the runs take 1-6 min)
     )
     assert "transfer of 'grasp_lift_box' to inspire" in proc.stdout
     assert "| maniptrans |" in proc.stdout and "| retarget_only |" in proc.stdout
@@ -57,7 +57,7 @@ def test_residual_sweep_over_the_learning_rate_on_shadow(tmp_path):
             f"hydra.sweep.dir={sweep}",
         ],
         cwd=tmp_path,
-        timeout=600,
+        timeout=2400,  # a hang guard (the runs take 1-6 min)
     )
     results = sorted(sweep.glob("*/result.json"))
     assert len(results) == 2
@@ -95,7 +95,7 @@ def test_transfer_runs_on_a_30fps_two_hand_capture_clip_in_mm(tmp_path):
             f"hydra.run.dir={run_dir}",
         ],
         cwd=tmp_path,
-        timeout=600,
+        timeout=2400,  # a hang guard (the runs take 1-6 min)
     )
     assert "transfer of 'bimanual_lift' to inspire" in proc.stdout
     result = json.loads((run_dir / "result.json").read_text())

@@ -42,7 +42,7 @@ def test_the_cli_refuses_before_retargeting(tmp_path):
         [sys.executable, "-m", "maniptrans", "stage=residual", "sim.timestep=0", f"hydra.run.dir={tmp_path}"],
         capture_output=True,
         text=True,
-        timeout=300,
+        timeout=900,
     )
     assert proc.returncode != 0 and "sim.timestep=0.0: expected a positive value" in proc.stderr + proc.stdout
     assert not (tmp_path / "resolved_config.yaml").exists()

@@ -219,12 +219,12 @@ def test_killed_export_resumes(tmp_path, die_at):
     root = tmp_path / "ds"
     cmd = [sys.executable, "-m", "tests.dexmanipnet_fixtures", str(root)]
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    killed = subprocess.run([*cmd, str(die_at)], cwd=ROOT, env=env, capture_output=True, text=True, timeout=120)
+    killed = subprocess.run([*cmd, str(die_at)], cwd=ROOT, env=env, capture_output=True, text=True, timeout=900)
     assert killed.returncode == 137, killed.stderr
     first = sequence_dir_name(*SEQUENCES[0][:2])
     assert list(json.loads((root / "manifest.json").read_text())["sequences"]) == [first]
     assert list(root.rglob("*.tmp"))  # the killed run left its temporary file behind
-    rerun = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=120)
+    rerun = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=900)
     assert rerun.returncode == 0, rerun.stderr
     names = sorted(sequence_dir_name(n, s) for n, s, _ in SEQUENCES)
     assert sorted(completed(root)) == names
