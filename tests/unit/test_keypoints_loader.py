@@ -103,7 +103,21 @@ def test_degenerate_inputs_are_named(tmp_path, caplog):
     with pytest.raises(ValueError, match="empty mesh path"):
         object_mesh("")
     short = tmp_path / "short.npy"
-    np.save(short, 0.05 * np.random.default_rng(0).random((10, 21, 3)) + np.array([0, 0, 0.1]))
+    hand = 0.05 * np.random.default_rng(0).random((10, 21, 3)) + np.array([0, 0, 0.1])
+    hand[:, 9] = hand[:, 0] + [0.09, 0.0, 0.0]  # a human-sized palm
+    np.save(short, hand)
     with caplog.at_level("WARNING"):
         assert load_data(cfg(short)) == []
     assert "short: dropped, 19 frames" in caplog.text and "min_frames=30" in caplog.text
+
+
+def test_millimetre_track_is_refused_naming_the_unit_key(tmp_path, shared):
+    """Millimetre input used to train "successfully" with errors of about 100 m."""
+    track = shared / "data/human/dex_retargeting_mediapipe/human_joint_right.npy"
+    mm = tmp_path / "mm.npy"
+    np.save(mm, np.load(track) * 1000.0)
+    with pytest.raises(
+        ValueError, match=r"mm.npy: the wrist-to-middle-knuckle \(MCP\) length is .* set data.scale=0.001"
+    ):
+        load_data(cfg(mm))
+    assert load_data(cfg(mm, scale=0.001))[0].num_frames > 0

@@ -16,6 +16,7 @@ import torch
 from maniptrans.config import KeypointsDataConfig
 from maniptrans.data.loaders import register_loader
 from maniptrans.data.loaders.files import select_files
+from maniptrans.data.plausibility import hand_length_problem
 from maniptrans.data.preprocess import make_hand, wrist_frame_from_keypoints
 from maniptrans.data.schema import Sequence, make_sequence
 
@@ -81,6 +82,8 @@ def track_to_sequence(arr: np.ndarray, cfg: KeypointsDataConfig, name: str, sour
         raise ValueError(f"{source}: data.side must be 'right' or 'left', got {cfg.side!r}")
     order = ORDERS[cfg.order]
     joints = torch.as_tensor(arr if order is None else arr[:, order], dtype=torch.float32) * cfg.scale
+    if problem := hand_length_problem(joints.numpy(), "data.scale", cfg.scale):
+        raise ValueError(f"{source.removeprefix('keypoints:')}: {problem}")
     if joints[:, 0].abs().max() < 1e-6:  # no global motion: lift the wrist above the table
         joints = joints + torch.tensor([0.0, 0.0, cfg.wrist_height])
     quat = wrist_frame_from_keypoints(joints, cfg.side)

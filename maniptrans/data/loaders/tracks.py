@@ -36,6 +36,7 @@ from maniptrans.data.loaders.files import select_files
 from maniptrans.data.loaders.keypoints import ORDERS
 from maniptrans.data.mano_model import RawHand, RawObject, build_sequence, lowest_point, rotate_world, up_rotation
 from maniptrans.data.objects import cache_dir
+from maniptrans.data.plausibility import hand_length_problem
 from maniptrans.data.preprocess import wrist_frame_from_keypoints
 from maniptrans.data.schema import Sequence
 from maniptrans.geometry import quat_to_matrix
@@ -43,9 +44,6 @@ from maniptrans.geometry import quat_to_matrix
 log = logging.getLogger(__name__)
 
 SIDES = ("right", "left")
-#: plausible wrist-to-middle-MCP length of a human hand after scaling (m): unlike the fingertip, the knuckle does
-#: not move with the grasp, so a curled hand passes
-HAND_LENGTH_RANGE = (0.05, 0.15)
 QUAT_ORDERS = ("wxyz", "xyzw")
 
 
@@ -162,14 +160,9 @@ def metre_mesh(mesh_file: Path, scale: float) -> Path:
 
 
 def _check_hand_size(joints: np.ndarray, valid: np.ndarray, path: Path, key: str, unit_scale: float) -> None:
-    length = float(np.median(np.linalg.norm(joints[valid, 9] - joints[valid, 0], axis=-1)))
-    lo, hi = HAND_LENGTH_RANGE
-    if not lo <= length <= hi:
-        guess = " (millimetres? set data.unit_scale=0.001)" if length > 10 else ""
-        raise TrackError(
-            f"{path}: key '{key}': the wrist-to-middle-knuckle (MCP) length is {length:.4g} m after data.unit_scale="
-            f"{unit_scale}; expected a human hand, {lo}-{hi} m{guess}"
-        )
+    problem = hand_length_problem(joints[valid], "data.unit_scale", unit_scale)
+    if problem:
+        raise TrackError(f"{path}: key '{key}': {problem}")
 
 
 def load_track_file(path: str | Path, cfg: TracksDataConfig) -> Sequence:
