@@ -217,3 +217,15 @@ def test_nan_retarget_result_is_refused_and_not_cached(tmp_path, monkeypatch):
     with pytest.raises(ValueError, match=r"'mano_standin_right_4'.*right hand.*NaN.*first: \[2\]"):
         retarget_sequence(seq, load_embodiment("inspire"), settings, cache_root=tmp_path)
     assert not list(tmp_path.glob("*.npz"))
+
+
+def test_retargeting_many_sequences_shows_progress(tmp_path, monkeypatch, capsys):
+    """Retargeting 32 clips for a new hand used to run for minutes without a word."""
+    from maniptrans.envs.reference import retargeted_inits
+
+    monkeypatch.setenv("MANIPTRANS_CACHE", str(tmp_path))
+    settings = dataclasses.replace(FAST, iterations=5, first_frame_iterations=10, rescue_iterations=5)
+    seqs = [mano_standin(6, seed=s) for s in (1, 2, 3)]
+    inits = retargeted_inits(load_embodiment("inspire"), seqs, ["right"], settings)
+    err = capsys.readouterr().err
+    assert len(inits) == 3 and "retarget (inspire)" in err and "3/3" in err and "seq" in err
