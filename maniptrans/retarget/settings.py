@@ -46,13 +46,15 @@ class RetargetSettings:
         dtype: ``"float64"`` or ``"float32"``.
     """
 
-    iterations: int = 150
+    # a quarter of the earlier 150/400/150 steps: 4.0-4.3x faster for +0.05-0.07 cm mean fingertip error (Inspire,
+    # a 400-frame MANO stand-in and the 1241-frame real track; benchmarks/retarget_speed.py)
+    iterations: int = 40
     passes: int = 2
-    first_frame_iterations: int = 400
+    first_frame_iterations: int = 100
     restarts: int = 4
     hand_over_rounds: int = 10
     rescue_fraction: float = 0.1
-    rescue_iterations: int = 150
+    rescue_iterations: int = 40
     lr: float = 0.05
     lr_position: float = 0.005
     lr_final_ratio: float = 0.01
