@@ -103,3 +103,12 @@ def test_surface_sampling_is_quiet_and_topped_up(caplog, monkeypatch):
     with caplog.at_level("DEBUG"):
         pts = surface_samples(make_mesh("box", [0.05, 0.05, 0.05]), 1000)
     assert pts.shape == (1000, 3) and "samples" not in caplog.text
+
+
+def test_convex_decomposition_is_quiet(tmp_path, monkeypatch, capfd):
+    """CoACD logged about 20 info lines per mesh to stdout."""
+    monkeypatch.setenv("MANIPTRANS_CACHE", str(tmp_path))
+    torus = trimesh.creation.torus(0.05, 0.015, major_sections=12, minor_sections=6)
+    assert len(convex_parts(torus, max_hulls=4)) > 1
+    out = capfd.readouterr()
+    assert "[CoACD]" not in out.out + out.err
