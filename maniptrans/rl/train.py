@@ -257,10 +257,15 @@ def evaluate(env_factory, actor, episodes: int) -> dict[str, float]:
         return float((nxt["info", key].squeeze(-1) * alive).sum() / alive.sum())
 
     reached = (nxt["info", "reached_end"].squeeze(-1) & alive).any(-1).float().mean()
+    # ran to the last reference frame without a termination: what Table 1 needs before its error thresholds
+    # (reached_end also counts the success_margin frames before the end)
+    first_done = done & alive
+    completed = ((first_done & ~nxt["terminated"].squeeze(-1)).any(-1) | ~done.any(-1)).float().mean()
     out = {
         "E_j_cm": mean("joint_error") * 100,
         "E_ft_cm": mean("tip_error") * 100,
         "reached_end_rate": float(reached),
+        "completed_rate": float(completed),
         "episodes": int(td.batch_size[0]),
         "frames_survived": float(alive.sum(-1).float().mean()),
     }
@@ -439,7 +444,7 @@ def train(
             ev = evaluate(eval_env_factory, policy.actor, stage_cfg.eval_episodes)
             for k, v in ev.items():
                 writer.add_scalar(f"eval/{k}", v, ppo.state.frames)
-            if first_success is None and ev["reached_end_rate"] >= 1.0:
+            if first_success is None and ev["completed_rate"] >= 1.0:
                 first_success = {
                     "iteration": it,
                     "frames": ppo.state.frames,

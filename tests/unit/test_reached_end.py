@@ -23,3 +23,33 @@ def test_episodes_too_short_to_be_checked_do_not_reach_the_end():
     assert bool((ends & (steps < 20)).any())  # most starts are within 20 frames of the end of a 30-frame clip
     assert not bool((reached & (steps < 20)).any())
     assert float(nxt["info", "tip_error"].mean()) > 0.03  # random actions do not track: nothing here succeeded
+
+
+def test_evaluation_counts_completed_rollouts_separately():
+    """``completed_rate`` (the stop-on-success test) needs the last frame without a termination; a rollout that
+    fails within ``success_margin`` frames of the end reached the end but did not complete (Table 1 fails it)."""
+    from maniptrans.eval.baselines import RetargetOnlyPolicy
+    from maniptrans.rl.train import evaluate
+
+    seq, init = fk_sequence(("right",), T=40, seed=2, return_init=True)
+    sim = OmegaConf.structured(SimConfig())
+
+    def make(**kw):
+        cfg = OmegaConf.structured(EnvConfig(num_envs=1, training=False, **kw))
+        return TrackingEnv(load_embodiment("mano"), [seq], cfg, sim, ["right"], [init])
+
+    env = make()
+    ev = evaluate(lambda: env, RetargetOnlyPolicy(env), 1)
+    assert ev["completed_rate"] == 1.0 and ev["reached_end_rate"] == 1.0
+    # a policy that throws the hand away near the end: the hand termination fires in the last 3 frames
+    env = make(success_margin=4)
+    base = RetargetOnlyPolicy(env)
+
+    def late_failure(td):
+        td = base(td)
+        if int(env.t[0]) >= 36:
+            td["action"] = torch.ones_like(td["action"])
+        return td
+
+    ev = evaluate(lambda: env, late_failure, 1)
+    assert ev["reached_end_rate"] == 1.0 and ev["completed_rate"] == 0.0, ev
