@@ -1,4 +1,4 @@
-"""Resume continues a run in place: killed three times with SIGKILL at random points, a run resumed with
+"""Resume continues a run in place: a residual run killed three times with SIGKILL at random points, resumed with
 ``stage.resume=<run dir>`` ends at the same frame count as an uninterrupted one, with one consistent TensorBoard
 log; a changed config is refused; a finished run is not extended."""
 
@@ -13,12 +13,15 @@ from pathlib import Path
 
 FRAMES_PER_BATCH = 16 * 16
 ITERATIONS = 30
+ROOT = Path(__file__).resolve().parents[2]
+#: a residual run on the bundled MANO imitator, one synthetic single-hand clip, tiny batches
 ARGS = [
-    "stage=imitator",
+    "stage=residual",
     "embodiment=mano",
+    f"stage.imitator_ckpt.right={ROOT / 'embodiments' / 'mano' / 'imitator_right.pt'}",
+    "stage.early_stop=false",
     "data=synthetic",
-    "data.kind=hand_only",
-    "data.num_sequences=2",
+    "data.num_sequences=1",
     "data.seconds=2.0",
     "stage.env.num_envs=16",
     "algo.horizon=16",
