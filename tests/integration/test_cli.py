@@ -170,6 +170,8 @@ def test_three_finger_hand_by_yaml_and_right_urdf_only(tmp_path):
     )
     assert contract.returncode == 0 and " passed" in contract.stdout, contract.stdout[-3000:]
     base = ["embodiment=tri", f"hydra.searchpath=[file://{conf}]", "sim.threads=1", "logger.progress=false"]
+    info = run_app([*base, "stage=info", f"hydra.run.dir={tmp_path / 'info'}"], cwd=tmp_path)
+    assert "embodiment: tri" in info.stdout and "dof=6" in info.stdout and "right_mirrored_x.urdf" in info.stdout
     small = ["stage.env.num_envs=16", "algo.horizon=16", "algo.minibatch_size=128", "stage.total_frames=1024"]
     imitator = tmp_path / "imitator"
     run_app(
