@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import re
 from pathlib import Path
 from typing import Any
@@ -10,6 +11,7 @@ import torch
 
 from maniptrans.atomic import temp_path
 
+_log = logging.getLogger(__name__)
 PATTERN = re.compile(r"ckpt_(\d+)\.pt$")
 
 
@@ -39,10 +41,29 @@ def load_checkpoint(path: str | Path) -> dict[str, Any]:
     return payload
 
 
-def latest_checkpoint(directory: str | Path) -> Path | None:
-    """The checkpoint with the highest iteration in ``directory``, or None."""
+def checkpoints(directory: str | Path) -> list[Path]:
+    """The checkpoints in ``directory``, oldest iteration first (empty when there is none)."""
     directory = Path(directory)
     if not directory.is_dir():
-        return None
+        return []
     found = [(int(m.group(1)), p) for p in directory.iterdir() if (m := PATTERN.search(p.name))]
-    return max(found)[1] if found else None
+    return [p for _, p in sorted(found)]
+
+
+def latest_checkpoint(directory: str | Path) -> Path | None:
+    """The checkpoint with the highest iteration in ``directory``, or None."""
+    found = checkpoints(directory)
+    return found[-1] if found else None
+
+
+def readable_checkpoint(directory: str | Path) -> tuple[Path, dict[str, Any]] | None:
+    """The newest checkpoint in ``directory`` that loads, with its payload; a damaged newer one (a kill during a
+    write that bypassed the atomic rename, a full disk) is skipped with a warning."""
+    for path in reversed(checkpoints(directory)):
+        try:
+            return path, load_checkpoint(path)
+        except Exception as e:  # torch raises several kinds on a truncated zip
+            _log.warning(
+                "checkpoint %s is unreadable (%s: %s); falling back to the previous one", path, type(e).__name__, e
+            )
+    return None

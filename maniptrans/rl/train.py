@@ -24,7 +24,7 @@ from torch.utils.tensorboard import SummaryWriter
 from tqdm import tqdm
 
 from maniptrans.envs.tracking import TrackingEnv
-from maniptrans.rl.checkpoint import PATTERN, load_checkpoint, save_checkpoint
+from maniptrans.rl.checkpoint import load_checkpoint, readable_checkpoint, save_checkpoint
 from maniptrans.rl.networks import (
     GaussianPolicyNet,
     NormalizedInput,
@@ -206,24 +206,6 @@ class TimedPolicy(nn.Module):
         return out
 
 
-def _readable_checkpoint(directory: Path) -> tuple[Path, dict] | None:
-    """The newest checkpoint in ``directory`` that loads, with its payload; a damaged newer one (a kill during a
-    write that bypassed the atomic rename, a full disk) is skipped with a warning."""
-    found = sorted(
-        (int(m.group(1)), p)
-        for p in (directory.iterdir() if directory.is_dir() else [])
-        if (m := PATTERN.search(p.name))
-    )
-    for _, path in reversed(found):
-        try:
-            return path, load_checkpoint(path)
-        except Exception as e:  # torch raises several kinds on a truncated zip
-            log.warning(
-                "checkpoint %s is unreadable (%s: %s); falling back to the previous one", path, type(e).__name__, e
-            )
-    return None
-
-
 class DivergenceError(RuntimeError):
     """Too many simulation steps diverged for the run's results to mean anything."""
 
@@ -319,7 +301,7 @@ def train(
         algo_cfg,
         obs_keys(policy.groups),
     )
-    if stage_cfg.resume and (found := _readable_checkpoint(ckpt_dir)) is not None:
+    if stage_cfg.resume and (found := readable_checkpoint(ckpt_dir)) is not None:
         latest, ck = found
         policy.actor_net.load_state_dict(ck["actor_net"])
         policy.critic_net.load_state_dict(ck["critic_net"])
