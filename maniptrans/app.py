@@ -180,7 +180,7 @@ def transfer_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
 
     trained = _train_residual(cfg, run_dir)
     result, seq = trained.result, trained.seq
-    retarget_env = trained.make_env(task="residual")  # Retarget-Only on the same sequence, for comparison
+    retarget_env = trained.make_env()  # Retarget-Only on the same sequence and task, for comparison
     methods = {
         trained.meta["method"]: (trained.make_env, trained.actor),
         "retarget_only": (lambda: retarget_env, RetargetOnlyPolicy(retarget_env)),
@@ -239,7 +239,9 @@ def _train_residual(cfg: DictConfig, run_dir: Path) -> TrainedResidual:
     base = cfg.stage.base
     env_cfg = cfg.stage.env
     if base == "retarget":  # the residual corrects the retargeted action, which the env then observes
-        env_cfg = OmegaConf.merge(env_cfg, {"task": "residual_retarget"})
+        from maniptrans.envs.tasks import retarget_task_changes
+
+        env_cfg = OmegaConf.merge(env_cfg, {"task": retarget_task_changes()})
     env = TrackingEnv(emb, [seq], env_cfg, cfg.sim, seq.sides, inits, cfg.objects)
     paths = {"right": cfg.stage.imitator_ckpt.right, "left": cfg.stage.imitator_ckpt.left}
     if base != "imitator":
@@ -248,12 +250,14 @@ def _train_residual(cfg: DictConfig, run_dir: Path) -> TrainedResidual:
     algo = OmegaConf.merge(cfg.algo, {"warmup_epochs": max(cfg.algo.warmup_epochs, cfg.stage.warmup_epochs)})
 
     def make_env(**changes):
-        eval_cfg = OmegaConf.merge(env_cfg, {"training": False, "num_envs": 1, "compile": False, **changes})
+        from maniptrans.envs.config import env_config_with
+
+        eval_cfg = env_config_with(env_cfg, **{"training": False, "num_envs": 1, "compile": False, **changes})
         return TrackingEnv(emb, [seq], eval_cfg, cfg.sim, seq.sides, inits, cfg.objects)
 
     meta = {
         "task": "residual",
-        "env_task": env.task.name,
+        "env_task": env.task.config,
         "base": base,
         "method": RESIDUAL_BASES[base],
         "embodiment": emb.name,

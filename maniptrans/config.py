@@ -15,6 +15,8 @@ from typing import Any
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, OmegaConf
 
+from maniptrans.envs.config import EnvConfig, TaskConfig
+
 #: The 21 human hand keypoints, in the order used everywhere (REFERENCE.md section 1).
 KEYPOINT_NAMES: tuple[str, ...] = (
     "wrist",
@@ -339,77 +341,7 @@ class SyntheticDataConfig(DataConfig):
 
 
 # --------------------------------------------------------------------------------------------- environment
-@dataclass
-class RewardConfig:
-    """Reward terms ``weight * exp(-decay * error)`` (REFERENCE.md section 5); finger groups come from the
-    embodiment's ``reward_groups``. Residual-only terms are used when the task adds them.
-    """
-
-    wrist_pos: list[float] = field(default_factory=lambda: [0.1, 40.0])
-    wrist_rot: list[float] = field(default_factory=lambda: [0.6, 1.0])
-    wrist_vel: list[float] = field(default_factory=lambda: [0.1, 1.0])
-    wrist_ang_vel: list[float] = field(default_factory=lambda: [0.05, 1.0])
-    joints_vel: list[float] = field(default_factory=lambda: [0.1, 1.0])
-    power: list[float] = field(default_factory=lambda: [0.5, 10.0])
-    wrist_power: list[float] = field(default_factory=lambda: [0.5, 2.0])
-    object_pos: list[float] = field(default_factory=lambda: [5.0, 80.0])
-    object_rot: list[float] = field(default_factory=lambda: [1.0, 3.0])
-    object_vel: list[float] = field(default_factory=lambda: [0.1, 1.0])
-    object_ang_vel: list[float] = field(default_factory=lambda: [0.1, 1.0])
-    contact: list[float] = field(default_factory=lambda: [1.0, 1.0])
-
-
-@dataclass
-class TerminationConfig:
-    """Early terminations (REFERENCE.md section 6)."""
-
-    object_pos: float = 0.02  # m, at curriculum scale 0.7 (times s^3 / 0.343)
-    object_rot_deg: float = 30.0  # deg, same scaling
-    contact_ref_distance: float = 0.005  # m: a reference fingertip this close to the object is a firm grasp
-    contact_frames: int = 3  # frames without contact force before a contact failure
-    # what must touch the object while a reference fingertip is on it: "fingers" (the paper: that finger's contact
-    # body) or "hand" (any body of that hand, palm included: flat-hand holds of large objects rest on the palms)
-    contact_scope: str = "fingers"
-    max_wrist_vel: float = 100.0
-    max_wrist_ang_vel: float = 200.0
-    max_joint_vel: float = 100.0  # mean over joints
-    max_object_vel: float = 100.0
-    max_object_ang_vel: float = 200.0
-
-
-@dataclass
-class CurriculumConfig:
-    """Threshold scale ``s = 0.7 + 0.3 (2e)^(-t/T)`` (t: control steps of the env batch so far), and in
-    training the residual stage's gravity 0 -> 1 and object friction 3x -> 1x over ``ramp_frames``.
-    """
-
-    threshold_frames: float | None = None  # T; None: the task's (imitator 128000, residual 3200)
-    ramp_frames: float = 1920.0
-    gravity_start: float = 0.0
-    friction_start: float = 3.0
-
-
-@dataclass
-class EnvConfig:
-    """The tracking environment (``maniptrans.envs``)."""
-
-    task: str = "imitator"  # imitator | residual (the residual task adds object terms to the imitator's)
-    num_envs: int = 64
-    seed: int = 0
-    training: bool = True  # curriculum, random start frames, init noise; False: deterministic evaluation
-    action_alpha: float = 0.4  # moving average of targets and wrist commands
-    check_after: int | None = None  # frames before terminations apply (default: imitator 20, residual 8)
-    start_fraction: float = 0.98  # reference state initialisation: start frame in [0, 0.98 T)
-    init_noise_pos: float = 0.01  # m, imitator only
-    init_noise_rot_deg: float = 10.0
-    init_noise_joint: float = 0.05  # rad
-    success_margin: int = 4  # an episode succeeds when it reaches frame T - 1 - margin without failing
-    # run a step's rewards, terminations and observations through torch.compile (~3x faster terms; the first
-    # env of a shape compiles for ~20 s, later runs load Inductor's cache)
-    compile: bool = False
-    rewards: RewardConfig = field(default_factory=RewardConfig)
-    terminations: TerminationConfig = field(default_factory=TerminationConfig)
-    curriculum: CurriculumConfig = field(default_factory=CurriculumConfig)
+# EnvConfig and TaskConfig live beside their code, in maniptrans/envs/config.py
 
 
 # --------------------------------------------------------------------------------------------- training
@@ -699,6 +631,7 @@ def register_configs() -> None:
     cs.store(group="algo", name="algo_schema", node=AlgoConfig)
     cs.store(group="collector", name="collector_schema", node=CollectorConfig)
     cs.store(group="logger", name="logger_schema", node=LoggerConfig)
+    cs.store(group="task", name="task_schema", node=TaskConfig)
     for name, node in DATA_SCHEMAS.items():
         cs.store(group="data", name=f"{name}_schema", node=node)
     if not OmegaConf.has_resolver("maniptrans_root"):

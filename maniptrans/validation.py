@@ -2,7 +2,8 @@
 
 Hydra's schemas already check types; this checks the values a type cannot: non-positive rates, counts and sizes,
 and a frame budget smaller than one batch, which otherwise end after retargeting in a ``ZeroDivisionError``, a
-MuJoCo error, or a run that trains against frozen physics.
+MuJoCo error, or a run that trains against frozen physics; and the env task's terms, each entry against its
+function.
 """
 
 from __future__ import annotations
@@ -56,5 +57,13 @@ def validate_config(cfg: DictConfig) -> None:
                 f"stage.total_frames={total}: less than one batch (stage.env.num_envs x algo.horizon = {envs} x "
                 f"{horizon} = {batch} frames); raise it or shrink the batch"
             )
+    task = _get(cfg, "stage.env.task")
+    if task is not None:
+        from maniptrans.envs.tasks import build_task  # imports torch: only when there is a task to check
+
+        try:
+            build_task(task, where="stage.env.task")
+        except (ValueError, FileNotFoundError) as e:
+            problems.append(str(e))
     if problems:
         raise ConfigValueError("invalid config:\n  " + "\n  ".join(problems))

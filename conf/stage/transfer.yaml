@@ -4,6 +4,7 @@
 # (tracking_errors.png, training_curves.png). About 2.5 minutes on 2 CPU cores (134 s measured, 400k frames).
 defaults:
   - residual_schema
+  - /task@env.task: residual  # the MDP: conf/task/residual.yaml
   - _self_
 
 name: transfer
@@ -15,11 +16,4 @@ total_frames: 400000
 eval_every: 5  # deterministic evaluation rollout every 5 iterations (TensorBoard eval/*, first success in result)
 outputs: [table, export, video, plots]
 env:
-  task: residual
   num_envs: 128
-  curriculum:
-    threshold_frames: 3200
-  # any body of a hand touching the object counts for the contact termination (the paper's 'fingers' needs each
-  # firm finger's own contact body): flat-hand holds rest on the palms; measured in the README's contact section
-  terminations:
-    contact_scope: hand

@@ -1,49 +1,67 @@
-"""Curriculum schedules driven by the number of control steps the environment batch has taken."""
+"""Curriculum terms: schedules ``(frames, **params) -> value`` of the control steps the env batch has taken.
+
+A task lists them under ``curriculum:`` in ``conf/task/<task>.yaml``:
+
+- ``threshold_scale`` widens the termination thresholds early in training (REFERENCE.md section 6);
+- ``gravity`` and ``object_friction`` scale the physics early in residual training.
+
+A schedule's value at ``frames = inf`` is its final one, which evaluation uses throughout.
+"""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
-from maniptrans.config import CurriculumConfig
+#: curriculum term names the env reads (others are logged only)
+THRESHOLD_SCALE, GRAVITY, OBJECT_FRICTION = "threshold_scale", "gravity", "object_friction"
+
+
+def exponential_decay(frames: float, *, start: float, final: float, horizon: float) -> float:
+    """``final + (start - final) (2e)^(-frames / horizon)`` (the paper's ``0.7 + 0.3 (2e)^(-t/T)``)."""
+    return final + (start - final) * (2.0 * math.e) ** (-frames / horizon)
+
+
+def linear_ramp(frames: float, *, start: float, final: float, horizon: float) -> float:
+    """``start`` -> ``final`` linearly over ``horizon`` frames, then ``final``."""
+    return start + (final - start) * min(frames / horizon, 1.0)
 
 
 class Curriculum:
-    """Threshold scale, gravity scale and object friction scale as functions of the frame counter.
+    """The task's curriculum terms at the current frame count.
 
     Args:
-        cfg: schedule settings.
-        threshold_frames: ``T`` of the threshold scale (imitator 128000, residual 3200).
-        ramp: whether gravity/friction ramp (residual training); otherwise both are at their final values.
-        training: in evaluation the threshold scale is fixed at 0.7.
+        terms: ``{name: schedule}`` (the task's ``curriculum``), each ``frames -> value``.
+        training: in evaluation every schedule sits at its final value.
     """
 
-    def __init__(self, cfg: CurriculumConfig, threshold_frames: float, ramp: bool, training: bool):
-        self.cfg, self.T, self.ramp, self.training = cfg, threshold_frames, ramp, training
+    def __init__(self, terms: dict[str, Callable[[float], float]], training: bool):
+        self.terms, self.training = terms, training
         self.frames = 0
+        self._final = {k: float(fn(math.inf)) for k, fn in terms.items()}
 
     def advance(self, n: int = 1) -> None:
         """Count ``n`` more control steps."""
         self.frames += n
 
+    def value(self, name: str) -> float:
+        """Term ``name`` now (its final value in evaluation; 1 for a term the task does not have)."""
+        if name not in self.terms:
+            return 1.0
+        return float(self.terms[name](self.frames)) if self.training else self._final[name]
+
+    def values(self) -> dict[str, float]:
+        """Every term now, ``{name: value}`` (for logging)."""
+        return {k: self.value(k) for k in self.terms}
+
     @property
     def scale(self) -> float:
-        """``s = 0.7 + 0.3 (2e)^(-t/T)`` in training, 0.7 in evaluation."""
-        if not self.training:
-            return 0.7
-        return 0.7 + 0.3 * (2.0 * math.e) ** (-self.frames / self.T)
-
-    def _ramp(self, start: float) -> float:
-        if not (self.ramp and self.training):
+        """The termination thresholds' scale relative to their final value (1 in evaluation)."""
+        if THRESHOLD_SCALE not in self.terms:
             return 1.0
-        a = min(self.frames / self.cfg.ramp_frames, 1.0)
-        return start + (1.0 - start) * a
+        return self.value(THRESHOLD_SCALE) / self._final[THRESHOLD_SCALE]
 
     @property
-    def gravity_scale(self) -> float:
-        """Gravity 0 -> 1 linearly over ``ramp_frames``."""
-        return self._ramp(self.cfg.gravity_start)
-
-    @property
-    def friction_scale(self) -> float:
-        """Object friction 3x -> 1x linearly over ``ramp_frames``."""
-        return self._ramp(self.cfg.friction_start)
+    def ramps_physics(self) -> bool:
+        """Whether gravity or object friction follow a schedule (only in training)."""
+        return self.training and bool({GRAVITY, OBJECT_FRICTION} & set(self.terms))

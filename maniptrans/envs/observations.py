@@ -1,4 +1,5 @@
-"""Observation terms (REFERENCE.md section 4), pure functions ``(state, next_ref, ctx) -> (N, D)``.
+"""Observation terms (REFERENCE.md section 4), pure functions ``(state, next_ref, ctx) -> (N, D)``; a task lists
+its groups in ``conf/task/<task>.yaml``.
 
 Per hand the parts are concatenated right then left (bimanual). ``next_ref`` is the reference at frame t + 1
 (what the policy should reach next). "delta" = reference minus current. World frame throughout.
@@ -136,8 +137,3 @@ def retarget_action(
     rot_err = quat_to_rotvec(quat_mul(r["root_quat"], quat_conj(s.root_quat)))
     torque = kr * rot_err + kw * (r["wrist_ang_vel"] - s.root_ang_vel)
     return _flat(torch.cat([torch.cat([force, torque], -1).clamp(-1, 1), joints], -1))
-
-
-IMITATOR_OBSERVATIONS = {"proprio": proprioception, "privileged": privileged, "target": hand_target}
-RESIDUAL_OBSERVATIONS = {"object_privileged": object_privileged, "object_target": object_target}
-RETARGET_OBSERVATIONS = {"retarget_action": retarget_action}

@@ -23,15 +23,14 @@ from maniptrans.envs.errors import (
     tip_distances,
 )
 from maniptrans.envs.observations import ObsContext
-from maniptrans.envs.rewards import RewardParams, fingers
+from maniptrans.envs.rewards import RewardContext
 from maniptrans.envs.state import TERM_DTYPE, SimState
 from maniptrans.envs.tasks import Task
-from maniptrans.envs.terminations import TerminationParams
+from maniptrans.envs.terminations import TerminationContext
 
 log = logging.getLogger(__name__)
 
 STATE_FIELDS = tuple(f.name for f in dataclasses.fields(SimState) if f.name != "derived")
-CONTACT_SCOPES = ("fingers", "hand")
 
 
 def observation_groups(task: Task, s: SimState, next_ref: dict, ctx: ObsContext) -> list[torch.Tensor]:
@@ -39,10 +38,13 @@ def observation_groups(task: Task, s: SimState, next_ref: dict, ctx: ObsContext)
     return [torch.nan_to_num(fn(s, next_ref, ctx)).float() for fn in task.observations.values()]
 
 
-def reward_terms(task: Task, s: SimState, ref: dict, params: RewardParams) -> torch.Tensor:
-    """``(N, T)`` every reward term of ``task`` then the finger groups (NaN -> 0)."""
-    terms = [fn(s, ref, params) for fn in task.rewards.values()] + list(fingers(s, ref, params).values())
-    return torch.nan_to_num(torch.stack(terms, -1), nan=0.0)
+def reward_terms(task: Task, s: SimState, ref: dict, ctx: RewardContext) -> torch.Tensor:
+    """``(N, T)`` every reward column of ``task``, in :meth:`Task.reward_names` order (NaN -> 0)."""
+    columns = []
+    for fn in task.rewards.values():
+        out = fn(s, ref, ctx)
+        columns.extend(out.values() if isinstance(out, dict) else [out])
+    return torch.nan_to_num(torch.stack(columns, -1), nan=0.0)
 
 
 def tracking_errors(s: SimState, ref: dict, has_objects: bool) -> torch.Tensor:
@@ -63,9 +65,8 @@ class StepTerms:
     Args:
         task: which terms run.
         unpack: packed reference rows ``(N, D)`` -> named views.
-        reward_params: reward weights, decays and finger groups.
+        reward_ctx: the finger groups (masks, weights, decays).
         group_threshold: ``(G,)`` hand-failure distances (m).
-        termination_cfg: a :class:`maniptrans.config.TerminationConfig`.
         obs_ctx: observation constants (BPS codes, joint limits; gravity is passed per call).
         has_objects: whether the scene has objects.
         compile: run through ``torch.compile``.
@@ -75,20 +76,13 @@ class StepTerms:
         self,
         task: Task,
         unpack: Callable[[torch.Tensor], dict[str, torch.Tensor]],
-        reward_params: RewardParams,
+        reward_ctx: RewardContext,
         group_threshold: torch.Tensor,
-        termination_cfg,
         obs_ctx: ObsContext,
         has_objects: bool,
         compile: bool = False,
     ):
-        if termination_cfg.contact_scope not in CONTACT_SCOPES:
-            raise ValueError(
-                f"stage.env.terminations.contact_scope: expected one of {CONTACT_SCOPES}, got "
-                f"{termination_cfg.contact_scope!r}"
-            )
-        self.task, self.unpack, self.reward_params = task, unpack, reward_params
-        self.group_threshold, self.termination_cfg = group_threshold, termination_cfg
+        self.task, self.unpack, self.reward_ctx, self.group_threshold = task, unpack, reward_ctx, group_threshold
         self.obs_ctx, self.has_objects = obs_ctx, has_objects
         self._run = torch.compile(self.compute, dynamic=False) if compile else self.compute
         self._compiled = compile
@@ -108,9 +102,10 @@ class StepTerms:
             fields: the :class:`SimState` fields in :data:`STATE_FIELDS` order.
             ref_rows: ``(N, D)`` packed reference at the frame the state should match.
             next_rows: ``(N, D)`` packed reference at the next frame (what the observation shows).
-            no_contact: ``(N, H, 5)`` frames each contact body has felt no force, before this step.
+            no_contact: ``(N, H, 6)`` frames each contact body, then the whole hand, has not touched the objects,
+                before this step.
             gravity: ``(N,)`` gravity magnitude per env (m/s^2).
-            scale: ``()`` curriculum threshold scale.
+            scale: ``()`` curriculum threshold scale (relative to its final value).
 
         Returns:
             ``terms`` ``(N, T)``, ``failures`` ``(N, F)`` bool (the task's terminations, in order), the
@@ -119,13 +114,17 @@ class StepTerms:
         """
         s = SimState(**dict(zip(STATE_FIELDS, fields, strict=True)))
         ref, next_ref = self.unpack(ref_rows), self.unpack(next_rows)
-        terms = reward_terms(self.task, s, ref, self.reward_params)
-        touching = contact_magnitudes(s) > 1e-6
-        if self.termination_cfg.contact_scope == "hand" and s.hand_contacts is not None:
-            touching = touching | (s.hand_contacts > 0)[..., None]  # any body of the hand, palm included
+        terms = reward_terms(self.task, s, ref, self.reward_ctx)
+        touching = contact_magnitudes(s) > 1e-6  # (N, H, 5)
+        hand = touching.any(-1, keepdim=True)
+        if s.hand_contacts is not None:
+            hand = hand | (s.hand_contacts > 0)[..., None]  # any body of the hand, palm included
+        touching = torch.cat([touching, hand], -1)
         no_contact = torch.where(touching, torch.zeros_like(no_contact), no_contact + 1)
-        p = TerminationParams(scale, self.group_threshold, self.reward_params, self.termination_cfg, no_contact)
-        failures = torch.stack([fn(s, ref, p) for fn in self.task.terminations.values()], -1)
+        c = self.reward_ctx
+        p = TerminationContext(scale, self.group_threshold, c.group_mask, no_contact)
+        failures = [fn(s, ref, p) for fn in self.task.terminations.values()]
+        failures = torch.stack(failures, -1) if failures else torch.zeros(len(ref_rows), 0, dtype=torch.bool)
         ctx = dataclasses.replace(self.obs_ctx, gravity=gravity)
         observations = tuple(observation_groups(self.task, s, next_ref, ctx))
         return terms, failures, observations, no_contact, tracking_errors(s, ref, self.has_objects)

@@ -19,17 +19,18 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
-from maniptrans.config import KEYPOINT_NAMES, EnvConfig, ObjectsConfig, RewardConfig, SimConfig
+from maniptrans.config import KEYPOINT_NAMES, ObjectsConfig, SimConfig
 from maniptrans.data.objects import BPSEncoder, RigidObject, object_mesh
 from maniptrans.data.schema import Sequence
 from maniptrans.embodiments import Embodiment
-from maniptrans.envs.curriculum import Curriculum
+from maniptrans.envs.config import EnvConfig
+from maniptrans.envs.curriculum import GRAVITY, OBJECT_FRICTION, Curriculum
 from maniptrans.envs.observations import ObsContext
 from maniptrans.envs.reference import HandInit, ReferenceBank
-from maniptrans.envs.rewards import RewardParams
+from maniptrans.envs.rewards import RewardContext
 from maniptrans.envs.state import TERM_DTYPE, SimState, StateReader
 from maniptrans.envs.step_terms import StepTerms, observation_groups, tracking_errors
-from maniptrans.envs.tasks import TASKS, Task
+from maniptrans.envs.tasks import Task, build_task
 from maniptrans.geometry import quat_apply, quat_conj, quat_mul, rotvec_to_quat
 from maniptrans.sim import backend_class
 from maniptrans.sim.scene import build_scene
@@ -68,7 +69,7 @@ class TrackingEnv(EnvBase):
         # plain dataclasses: attribute access in the step loop stays cheap (no DictConfig lookups)
         cfg = OmegaConf.to_object(cfg) if OmegaConf.is_config(cfg) else cfg
         sim = OmegaConf.to_object(sim) if OmegaConf.is_config(sim) else sim
-        self.task: Task = TASKS[cfg.task]
+        self.task: Task = build_task(cfg.task)
         self.cfg, self.sim_cfg = cfg, sim
         objects_cfg = objects_cfg or ObjectsConfig()
         sides = list(sides or sequences[0].sides)
@@ -110,16 +111,13 @@ class TrackingEnv(EnvBase):
         self.step_terms = StepTerms(
             self.task,
             self.bank.unpack,
-            self.reward_params,
+            self.reward_ctx,
             self.group_threshold,
-            cfg.terminations,
             self.obs_ctx,
             bool(self.num_objects),
             compile=cfg.compile,
         )
-        T = cfg.curriculum.threshold_frames
-        T = self.task.threshold_frames if T is None else T  # the config's when set, else the task's
-        self.curriculum = Curriculum(cfg.curriculum, T, self.task.ramp_physics, cfg.training)
+        self.curriculum = Curriculum(self.task.curriculum, cfg.training)
         self._make_specs()
 
     # ------------------------------------------------------------------ set-up
@@ -142,9 +140,7 @@ class TrackingEnv(EnvBase):
         has = mask.sum(-1) > 0
         weight = torch.tensor([groups[g].weight for g in names], dtype=TERM_DTYPE) * has
         decay = torch.tensor([groups[g].decay for g in names], dtype=TERM_DTYPE)
-        r = self.cfg.rewards
-        terms = {f.name: tuple(getattr(r, f.name)) for f in dataclasses.fields(RewardConfig)}
-        self.reward_params = RewardParams(terms, mask, weight, decay, names)
+        self.reward_ctx = RewardContext(mask, weight, decay, names)
         self.group_threshold = torch.tensor([groups[g].threshold for g in names], dtype=TERM_DTYPE)
         bps = None
         if objs:
@@ -193,8 +189,9 @@ class TrackingEnv(EnvBase):
         self.joint_target = torch.zeros(N, H, self.n_joints, dtype=torch.float64)
         self.wrist_cmd = torch.zeros(N, H, 6, dtype=torch.float64)
         self.prev_points: torch.Tensor | None = None
-        self.no_contact = torch.zeros(N, H, 5, dtype=torch.long)
+        self.no_contact = torch.zeros(N, H, 6, dtype=torch.long)  # 5 contact bodies, then the hand
         self.needs_reset = torch.ones(N, dtype=torch.bool)
+        self._applied_scales: tuple[float, float] | None = None  # (gravity, object friction) the backend holds
         self.diverged_total = 0
         self.generator = torch.Generator().manual_seed(self.cfg.seed)
         self.state: SimState | None = None
@@ -379,11 +376,11 @@ class TrackingEnv(EnvBase):
     def _apply_curriculum(self) -> None:
         """Gravity and object friction of the residual curriculum, updated in steps of 1/64 of their range
         (the backends write them into per-simulation model fields)."""
-        if not self.task.ramp_physics:
-            return
         c = self.curriculum
-        scales = (round(c.gravity_scale * 64) / 64, round(c.friction_scale * 64) / 64)
-        if scales == getattr(self, "_applied_scales", None):
+        if not c.ramps_physics:
+            return
+        scales = (round(c.value(GRAVITY) * 64) / 64, round(c.value(OBJECT_FRICTION) * 64) / 64)
+        if scales == self._applied_scales:
             return
         self._applied_scales = scales
         gravity, friction = scales
@@ -439,7 +436,7 @@ class TrackingEnv(EnvBase):
     @property
     def reward_term_names(self) -> list[str]:
         """Names of the reward terms, in the order of the columns of the step's terms."""
-        return list(self.task.rewards) + list(self.reward_params.group_names)
+        return self.task.reward_names(self.reward_ctx.group_names)
 
     def _observations(self, ids: torch.Tensor | None = None, state: SimState | None = None) -> dict[str, torch.Tensor]:
         """Observation groups of every env, or of envs ``ids`` only (whose state is ``state`` when given)."""

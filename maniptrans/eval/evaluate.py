@@ -21,10 +21,11 @@ import torch
 from omegaconf import OmegaConf
 from tqdm import tqdm
 
-from maniptrans.config import DATA_SCHEMAS, EnvConfig, ObjectsConfig, SimConfig
+from maniptrans.config import DATA_SCHEMAS, ObjectsConfig, SimConfig
 from maniptrans.data.preprocess import add_keypoint_noise
 from maniptrans.data.schema import Sequence
 from maniptrans.embodiments import Embodiment
+from maniptrans.envs.config import env_config_with, upgrade_env_config
 from maniptrans.envs.reference import retargeted_inits
 from maniptrans.envs.tracking import TrackingEnv
 from maniptrans.eval.baselines import RetargetOnlyPolicy
@@ -52,10 +53,7 @@ def evaluation_env_config(env_cfg, num_envs: int, task: str | None = None):
     """``env_cfg`` (an ``EnvConfig`` node or dict) for deterministic evaluation: ``training=False``, ``num_envs``,
     terms not compiled (a few short rollouts)."""
     changes = {"training": False, "num_envs": int(num_envs), "compile": False}
-    cfg = OmegaConf.merge(OmegaConf.structured(EnvConfig), env_cfg, changes)
-    if task is not None:
-        cfg.task = task
-    return cfg
+    return env_config_with(env_cfg, **changes, **({} if task is None else {"task": task}))
 
 
 def noisy(seq: Sequence, sigma: float, seed: int) -> Sequence:
@@ -180,9 +178,15 @@ def _checkpoint_settings(ck: dict, default: EnvSettings) -> EnvSettings:
     """The env, sim and object settings a checkpoint was trained with (``default`` where it has no config), with
     the env task its meta names (``env_task``); the simulation backend and its threads are the evaluation's."""
     conf = ck.get("config") or {}
-    env = OmegaConf.create((conf.get("stage") or {}).get("env", default.env))
-    if ck["meta"].get("env_task"):
-        env.task = ck["meta"]["env_task"]
+    task = ck["meta"].get("env_task")  # the task node (older checkpoints: the task's name)
+    env = (conf.get("stage") or {}).get("env")
+    if env is None:
+        env = OmegaConf.create(default.env)
+        if task:
+            env.task = task
+    else:
+        env = dict(env, task=task) if task else dict(env)
+        env = OmegaConf.create(upgrade_env_config(env))
     run_on = {"backend": default.sim.backend, "threads": default.sim.threads}
     sim = OmegaConf.merge(OmegaConf.structured(SimConfig), conf.get("sim", default.sim), run_on)
     objects = OmegaConf.merge(OmegaConf.structured(ObjectsConfig), conf.get("objects", default.objects))

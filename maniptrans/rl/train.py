@@ -400,10 +400,8 @@ def train(
                 writer.add_scalar(f"train/{k}", v, ppo.state.frames)
             for k, v in nxt["reward_terms"].items():
                 writer.add_scalar(f"reward_terms/{k}", float(v.mean()), ppo.state.frames)
-            c = env.curriculum
-            writer.add_scalar("curriculum/threshold_scale", c.scale, ppo.state.frames)
-            writer.add_scalar("curriculum/gravity_scale", c.gravity_scale, ppo.state.frames)
-            writer.add_scalar("curriculum/friction_scale", c.friction_scale, ppo.state.frames)
+            for k, v in env.curriculum.values().items():
+                writer.add_scalar(f"curriculum/{k}", v, ppo.state.frames)
             elapsed = time.perf_counter() - start
             writer.add_scalar("perf/frames_per_s", ppo.state.frames / max(elapsed, 1e-9), ppo.state.frames)
             writer.add_scalar(

@@ -6,8 +6,9 @@ import pytest
 import torch
 from torchrl.envs.utils import check_env_specs
 
-from maniptrans.config import CurriculumConfig, EnvConfig, SimConfig
+from maniptrans.config import EnvConfig, SimConfig
 from maniptrans.embodiments import list_embodiments, load_embodiment
+from maniptrans.envs.tasks import task_config
 from maniptrans.envs.tracking import TrackingEnv
 from tests.sequences import fk_sequence
 
@@ -82,13 +83,18 @@ def test_residual_curriculum_ramps_gravity():
     assert g is not None and abs(g[0, 2]) < 9.81 * 0.01  # gravity starts near zero in residual training
 
 
-def test_threshold_curriculum_length_comes_from_the_config_or_the_task():
-    assert make_env("mano", ("right",), "residual", num_envs=2).curriculum.T == 3200.0  # the residual task's
-    assert make_env("mano", ("right",), "imitator", num_envs=2).curriculum.T == 128000.0
-    env = make_env("mano", ("right",), "residual", num_envs=2, curriculum=CurriculumConfig(threshold_frames=50.0))
-    assert env.curriculum.T == 50.0
-    env.curriculum.advance(50)
-    assert abs(env.curriculum.scale - (0.7 + 0.3 / (2 * math.e))) < 1e-9
+def test_threshold_curriculum_length_comes_from_the_task_node():
+    def after(frames, env):
+        env.curriculum.advance(frames)
+        return env.curriculum.value("threshold_scale")
+
+    s_T = 0.7 + 0.3 / (2 * math.e)  # after T frames
+    assert after(3200, make_env("mano", ("right",), "residual", num_envs=2)) == pytest.approx(s_T)
+    assert after(128000, make_env("mano", ("right",), "imitator", num_envs=2)) == pytest.approx(s_T)
+    task = task_config("residual")
+    task["curriculum"]["threshold_scale"]["horizon"] = 50.0
+    env = make_env("mano", ("right",), task, num_envs=2)
+    assert after(50, env) == pytest.approx(s_T) and env.curriculum.scale == pytest.approx(s_T / 0.7)
 
 
 def test_partial_reset_matches_a_full_recompute():

@@ -1,16 +1,17 @@
 """Reward, termination, observation and curriculum terms on hand-made states with known answers."""
 
+import functools
 import math
 
 import pytest
 import torch
 
-from maniptrans.config import CurriculumConfig, TerminationConfig
 from maniptrans.envs import rewards as R
 from maniptrans.envs import terminations as X
 from maniptrans.envs.curriculum import Curriculum
 from maniptrans.envs.observations import ObsContext, hand_target, object_target, proprioception
 from maniptrans.envs.state import SimState
+from maniptrans.envs.tasks import build_task
 
 N, H, P, n = 3, 1, 4, 5
 GROUPS = ["thumb_tip", "index_tip", "level_1"]
@@ -20,28 +21,16 @@ def full(value):
     return torch.full((N,), value, dtype=torch.float64)
 
 
+#: the residual task's terms with the parameters of conf/task/*.yaml (the paper's numbers, which these tests check)
+TASK = build_task("residual")
+W = TASK.rewards
+F = TASK.terminations
+
+
 def params():
     # points: 0 = thumb tip, 1 = index tip, 2 and 3 = level-1 joints
     mask = torch.tensor([[1.0, 0, 0, 0], [0, 1.0, 0, 0], [0, 0, 1.0, 1.0]], dtype=torch.float64)
-    terms = {
-        k: tuple(v)
-        for k, v in {
-            "wrist_pos": (0.1, 40.0),
-            "wrist_rot": (0.6, 1.0),
-            "wrist_vel": (0.1, 1.0),
-            "wrist_ang_vel": (0.05, 1.0),
-            "joints_vel": (0.1, 1.0),
-            "power": (0.5, 10.0),
-            "wrist_power": (0.5, 2.0),
-            "object_pos": (5.0, 80.0),
-            "object_rot": (1.0, 3.0),
-            "object_vel": (0.1, 1.0),
-            "object_ang_vel": (0.1, 1.0),
-            "contact": (1.0, 1.0),
-        }.items()
-    }
-    return R.RewardParams(
-        terms,
+    return R.RewardContext(
         mask,
         torch.tensor([0.9, 0.8, 0.5], dtype=torch.float64),
         torch.tensor([100.0, 90.0, 50.0], dtype=torch.float64),
@@ -114,49 +103,52 @@ def test_level_group_uses_mean_distance():
 
 def test_wrist_terms():
     s = state(root_pos=torch.tensor([0.0, 0.0, 0.025], dtype=torch.float64).expand(N, H, 3).clone())
-    assert torch.allclose(R.wrist_pos(s, reference(), params()), full(0.1 * math.exp(-1)))
+    assert torch.allclose(W["wrist_pos"](s, reference(), params()), full(0.1 * math.exp(-1)))
     angle = 0.3
     quat = torch.tensor([math.cos(angle / 2), math.sin(angle / 2), 0, 0], dtype=torch.float64).expand(N, H, 4)
     assert torch.allclose(
-        R.wrist_rot(state(root_quat=quat.clone()), reference(), params()), full(0.6 * math.exp(-angle))
+        W["wrist_rot"](state(root_quat=quat.clone()), reference(), params()), full(0.6 * math.exp(-angle))
     )
     v = torch.tensor([0.3, 0.0, 0.0], dtype=torch.float64).expand(N, H, 3).clone()
-    assert torch.allclose(R.wrist_vel(state(root_lin_vel=v), reference(), params()), full(0.1 * math.exp(-0.1)))
+    assert torch.allclose(W["wrist_vel"](state(root_lin_vel=v), reference(), params()), full(0.1 * math.exp(-0.1)))
 
 
 def test_power_terms():
     tau = torch.full((N, H, n), 0.5, dtype=torch.float64)
     dq = torch.full((N, H, n), 0.2, dtype=torch.float64)
     assert torch.allclose(
-        R.power(state(joint_torque=tau, dq=dq), reference(), params()), full(0.5 * math.exp(-10 * 0.5))
+        W["power"](state(joint_torque=tau, dq=dq), reference(), params()), full(0.5 * math.exp(-10 * 0.5))
     )
     f = torch.tensor([2.0, 0, 0], dtype=torch.float64).expand(N, H, 3).clone()
     v = torch.tensor([0.1, 0, 0], dtype=torch.float64).expand(N, H, 3).clone()
     assert torch.allclose(
-        R.wrist_power(state(wrist_force=f, root_lin_vel=v), reference(), params()), full(0.5 * math.exp(-2 * 0.2))
+        W["wrist_power"](state(wrist_force=f, root_lin_vel=v), reference(), params()), full(0.5 * math.exp(-2 * 0.2))
     )
 
 
 def test_object_and_contact_terms():
     s = state(obj_pos=torch.tensor([0.01, 0, 0], dtype=torch.float64).expand(N, 1, 3).clone())
-    assert torch.allclose(R.object_pos(s, reference(), params()), full(5 * math.exp(-0.8)))
+    assert torch.allclose(W["object_pos"](s, reference(), params()), full(5 * math.exp(-0.8)))
     ref = reference()
     ref["tip_dist"] = torch.tensor([0.0, 0.025, 0.05, 0.0, 0.0], dtype=torch.float64).expand(N, H, 5).clone()
     force = torch.zeros(N, H, 5, 3, dtype=torch.float64)
     force[..., 0, 2] = 2.0  # thumb: w = 1
     force[..., 1, 2] = 4.0  # index: w = 0.5
     force[..., 2, 2] = 9.0  # middle: the reference tip is 5 cm away, w = 0
-    assert torch.allclose(R.contact(state(contact_force=force), ref, params()), full(math.exp(-1 / (2.0 + 2.0 + 1e-5))))
     assert torch.allclose(
-        R.contact_weights(torch.tensor([0.0, 0.02, 0.025, 0.03, 0.04])),
+        W["contact"](state(contact_force=force), ref, params()), full(math.exp(-1 / (2.0 + 2.0 + 1e-5)))
+    )
+    assert torch.allclose(
+        R.contact_weights(torch.tensor([0.0, 0.02, 0.025, 0.03, 0.04]), near=0.03, width=0.01),
         torch.tensor([1.0, 1.0, 0.5, 0.0, 0.0]),
         atol=1e-6,
     )
 
 
-def tparams(scale=0.7, no_contact=None):
-    return X.TerminationParams(
-        scale, torch.tensor([0.04, 0.045, 0.07], dtype=torch.float64), params(), TerminationConfig(), no_contact
+def tparams(scale=1.0, no_contact=None):
+    """Scale relative to the end of the curriculum (1: evaluation)."""
+    return X.TerminationContext(
+        scale, torch.tensor([0.04, 0.045, 0.07], dtype=torch.float64), params().group_mask, no_contact
     )
 
 
@@ -166,31 +158,44 @@ def test_hand_failure_threshold_and_curriculum_scale():
     pts[1, :, 0, 0] = 0.041  # just outside
     pts[2, :, 0, 0] = 0.05  # outside at s = 0.7, inside at s = 1 (limit 5.71 cm)
     s = state(points=pts)
-    assert X.hand_failure(s, reference(), tparams(0.7)).tolist() == [False, True, True]
-    assert X.hand_failure(s, reference(), tparams(1.0)).tolist() == [False, False, False]
+    assert X.hand_failure(s, reference(), tparams(1.0)).tolist() == [False, True, True]
+    assert X.hand_failure(s, reference(), tparams(1.0 / 0.7)).tolist() == [False, False, False]
 
 
 def test_object_contact_and_sanity_failures():
     s = state(obj_pos=torch.tensor([[0.0, 0, 0], [0.019, 0, 0], [0.021, 0, 0]], dtype=torch.float64)[:, None])
-    assert X.object_failure(s, reference(), tparams()).tolist() == [False, False, True]
+    assert F["object"](s, reference(), tparams()).tolist() == [False, False, True]
     ref = reference()
     ref["tip_dist"][:, :, 0] = torch.tensor([0.001, 0.001, 0.02], dtype=torch.float64)[:, None]
-    no_contact = torch.zeros(N, H, 5, dtype=torch.long)
+    no_contact = torch.zeros(N, H, 6, dtype=torch.long)
     no_contact[:, :, 0] = torch.tensor([3, 2, 10])[:, None]
-    assert X.contact_failure(state(), ref, tparams(no_contact=no_contact)).tolist() == [True, False, False]
+    fingers = functools.partial(X.contact_failure, ref_distance=0.005, frames=3, scope=X.ContactScope.FINGERS)
+    assert fingers(state(), ref, tparams(no_contact=no_contact)).tolist() == [True, False, False]
+    # the task's scope is the whole hand: a finger without contact does not fail while another body touches
+    assert F["contact"](state(), ref, tparams(no_contact=no_contact)).tolist() == [False, False, False]
+    no_contact[:, :, 5] = torch.tensor([3, 2, 10])[:, None]
+    assert F["contact"](state(), ref, tparams(no_contact=no_contact)).tolist() == [True, False, False]
     v = torch.zeros(N, H, 3, dtype=torch.float64)
     v[1, 0, 0] = 101.0
-    assert X.sanity_failure(state(root_lin_vel=v), reference(), tparams()).tolist() == [False, True, False]
+    assert F["sanity"](state(root_lin_vel=v), reference(), tparams()).tolist() == [False, True, False]
 
 
 def test_curriculum_schedules():
-    c = Curriculum(CurriculumConfig(), threshold_frames=3200, ramp=True, training=True)
-    assert c.scale == pytest.approx(1.0) and c.gravity_scale == 0.0 and c.friction_scale == 3.0
+    c = Curriculum(TASK.curriculum, training=True)
+    assert c.value("threshold_scale") == pytest.approx(1.0) and c.scale == pytest.approx(1 / 0.7)
+    assert c.value("gravity") == 0.0 and c.value("object_friction") == 3.0 and c.ramps_physics
     c.advance(960)
-    assert c.gravity_scale == pytest.approx(0.5) and c.friction_scale == pytest.approx(2.0)
+    assert c.value("gravity") == pytest.approx(0.5) and c.value("object_friction") == pytest.approx(2.0)
+    c.advance(3200 - 960)  # s = 0.7 + 0.3 / (2e) after T = 3200 frames
+    assert c.value("threshold_scale") == pytest.approx(0.7 + 0.3 / (2 * math.e))
     c.advance(10**6)
-    assert c.scale == pytest.approx(0.7) and c.gravity_scale == 1.0 and c.friction_scale == 1.0
-    assert Curriculum(CurriculumConfig(), 3200, ramp=True, training=False).scale == 0.7
+    assert c.value("threshold_scale") == pytest.approx(0.7) and c.scale == pytest.approx(1.0)
+    assert c.value("gravity") == 1.0 and c.value("object_friction") == 1.0
+    evaluation = Curriculum(TASK.curriculum, training=False)
+    assert evaluation.scale == 1.0 and evaluation.value("gravity") == 1.0 and not evaluation.ramps_physics
+    imitator = Curriculum(build_task("imitator").curriculum, training=True)
+    imitator.advance(128000)
+    assert imitator.value("threshold_scale") == pytest.approx(0.7 + 0.3 / (2 * math.e)) and not imitator.ramps_physics
 
 
 def test_observation_deltas_and_sizes():

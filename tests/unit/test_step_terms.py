@@ -57,17 +57,15 @@ def test_the_curriculum_scale_sets_the_hand_failure_threshold():
     assert tight.all() and not loose.any()
 
 
-def test_hand_contact_scope_counts_a_touching_palm_for_every_finger():
+def test_the_hand_contact_counter_counts_a_touching_palm():
     env = moving_env(compile=False)
     s = env.state
     s.contact_force = torch.zeros_like(s.contact_force)  # no contact body touches
     s.hand_contacts = torch.tensor([[0.0, 0.0], [2.0, 0.0], [0.0, 1.0], [3.0, 4.0]])  # the palms do, in some envs
     args = (env._current_rows(), env._next_rows(), torch.full_like(env.no_contact, 2), env.obs_ctx.gravity, 0.8)
-    assert (env.step_terms(s, *args)[3] == 3).all()  # the paper's scope: every finger lost contact
-    env.step_terms.termination_cfg.contact_scope = "hand"
-    lost = env.step_terms(s, *args)[3]  # (N, H, 5)
-    assert lost[:, :, 0].tolist() == [[3, 3], [0, 3], [3, 0], [0, 0]]
-    assert (lost == lost[..., :1]).all()
+    lost = env.step_terms(s, *args)[3]  # (N, H, 6): the five contact bodies, then the whole hand
+    assert (lost[..., :5] == 3).all()  # the paper's scope: every finger lost contact
+    assert lost[..., 5].tolist() == [[3, 3], [0, 3], [3, 0], [0, 0]]  # the hand's counter: the palms touch
 
 
 def test_the_whole_hand_contact_sensor_sees_the_palm():
