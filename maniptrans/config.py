@@ -410,7 +410,6 @@ class AlgoConfig:
 class CollectorConfig:
     """A TorchRL collector, instantiated with Hydra (env, policy and frames per batch injected)."""
 
-    name: str = "sync"
     collector: Any = field(
         default_factory=lambda: {
             "_target_": "torchrl.collectors.Collector",
@@ -424,7 +423,6 @@ class CollectorConfig:
 class LoggerConfig:
     """TensorBoard logging and the progress bar."""
 
-    name: str = "tensorboard"
     log_every: int = 1  # iterations
     progress: bool = True
 
@@ -449,11 +447,14 @@ class TrainStageConfig(StageConfig):
     resume: str | None = None
     checkpoint_dir: str = "checkpoints"  # relative to the run directory, or absolute
     env: EnvConfig = field(default_factory=EnvConfig)
-    eval_episodes: int = 4
     eval_initial: bool = True  # also evaluate the initial policy (result.json: eval_initial)
     early_stop: bool = True  # stop when the reward flattens (algo.early_stop_slope); the imitator stage: off
     eval_every: int | None = None  # iterations between deterministic evaluations (None: only initial and final)
     stop_on_success: bool = False  # end training at the first periodic evaluation where every rollout succeeds
+    # the run's policy (result.json "checkpoint", what stage=transfer scores and exports) is the best one a periodic
+    # evaluation saw (most rollouts completed, then most frames survived, then the lowest object or fingertip
+    # error), kept as checkpoints/best.pt, when the final policy is worse; false: always the final policy
+    keep_best: bool = True
     # fail the run when more than this share of env steps diverged (reset and counted each time), checked from the
     # fifth batch on: a few diverging envs are physics; a steady share is a broken input, model or setting
     max_diverged_share: float = 0.02

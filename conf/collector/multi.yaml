@@ -3,7 +3,6 @@ defaults:
   - collector_schema
   - _self_
 
-name: multi
 collector:
   _target_: torchrl.collectors.Collector
   _partial_: true

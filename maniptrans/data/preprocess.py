@@ -334,7 +334,9 @@ def press_tips(
     a robot hand that tracks them exactly never squeezes. A tip whose distance ``d`` to the nearest object is
     below ``reach`` moves by ``w (target - tip)`` towards ``target`` = the nearest surface point minus ``depth``
     along that face's outward normal, with ``w`` rising linearly from 0 at ``reach`` to 1 at ``full`` and closer
-    (also inside the object, so penetrating tips move out to ``depth``). The tip distances are recomputed.
+    (also inside the object, so penetrating tips move out to ``depth``). The fingertip-to-object distances stay the
+    human's: they time the contact reward and the contact termination (when the human touches), which pressing
+    the targets must not move earlier.
 
     Args:
         seq: the sequence; its ``tip_object_dist`` must be filled (:func:`tip_object_distances`).
@@ -374,7 +376,7 @@ def press_tips(
         new = make_hand(joints, h.wrist_quat, seq.fps, side, wrist_pos=h.wrist_pos)
         new.tip_object_dist = h.tip_object_dist
         hands[side] = new
-    return tip_object_distances(_replace_hands(seq, hands), meshes)
+    return _replace_hands(seq, hands)
 
 
 def preprocess(seqs: list[Sequence], cfg, meshes_for=None) -> list[Sequence]:

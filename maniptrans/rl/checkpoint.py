@@ -12,6 +12,8 @@ import torch
 from maniptrans.atomic import temp_path
 
 _log = logging.getLogger(__name__)
+#: the best periodically evaluated policy of a run (``stage.keep_best``); not among :func:`checkpoints`
+BEST_CHECKPOINT = "best.pt"
 PATTERN = re.compile(r"ckpt_(\d+)\.pt$")
 
 

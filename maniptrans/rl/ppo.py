@@ -214,7 +214,3 @@ class Timer:
         now = time.perf_counter()
         self.totals[phase] = self.totals.get(phase, 0.0) + now - self._t
         self._t = now
-
-    def shares(self) -> dict[str, float]:
-        total = sum(self.totals.values()) or 1.0
-        return {k: v / total for k, v in self.totals.items()}

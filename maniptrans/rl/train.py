@@ -24,7 +24,7 @@ from torch.utils.tensorboard import SummaryWriter
 from tqdm import tqdm
 
 from maniptrans.envs.tracking import TrackingEnv
-from maniptrans.rl.checkpoint import load_checkpoint, readable_checkpoint, save_checkpoint
+from maniptrans.rl.checkpoint import BEST_CHECKPOINT, load_checkpoint, readable_checkpoint, save_checkpoint
 from maniptrans.rl.networks import (
     GaussianPolicyNet,
     NormalizedInput,
@@ -223,9 +223,10 @@ def _check_divergence(diverged: int, frames: int, batch: int, stage_cfg) -> None
         )
 
 
-def evaluate(env_factory, actor, episodes: int) -> dict[str, float]:
-    """Deterministic rollouts from the first frame of the sequences (``training=False`` env); means of E_j, E_ft
-    (cm) and the share of rollouts that reached the end of their reference (not Table 1's success)."""
+def evaluate(env_factory, actor) -> dict[str, float]:
+    """Deterministic rollouts from the first frame of the sequences (``training=False`` env: one rollout per env);
+    means of E_j, E_ft (cm) and the share of rollouts that reached the end of their reference (not Table 1's
+    success)."""
     from tensordict.nn import InteractionType, set_interaction_type
 
     env = env_factory()
@@ -255,6 +256,12 @@ def evaluate(env_factory, actor, episodes: int) -> dict[str, float]:
         out["E_t_cm"] = mean("object_pos_error") * 100
         out["E_r_deg"] = math.degrees(mean("object_rot_error"))
     return out
+
+
+def evaluation_rank(ev: dict[str, float]) -> tuple[float, float, float]:
+    """Order of evaluations, higher is better: completed rollouts, then frames survived, then the lowest object
+    position error (the fingertip error without objects)."""
+    return ev["completed_rate"], ev["frames_survived"], -ev.get("E_t_cm", ev["E_ft_cm"])
 
 
 def train(
@@ -317,11 +324,12 @@ def train(
         eval_env = eval_env_factory()
         eval_env_factory = lambda: eval_env  # noqa: E731
     eval_every = stage_cfg.get("eval_every")
+    best = None  # (checkpoint, evaluation, iteration, frames) of the best periodic evaluation
     first_success = None
     initial_eval = None
     if ppo.state.frames == 0:
         if eval_env_factory is not None and stage_cfg.get("eval_initial", True):
-            initial_eval = evaluate(eval_env_factory, policy.actor, stage_cfg.eval_episodes)
+            initial_eval = evaluate(eval_env_factory, policy.actor)
         ppo.warm_up_normalizer(env, algo_cfg.horizon)
         env.curriculum.frames = 0
     frames_per_batch = env.cfg.num_envs * algo_cfg.horizon
@@ -421,9 +429,11 @@ def train(
             fps=f"{ppo.state.frames / max(time.perf_counter() - start, 1e-9):.0f}",
         )
         if eval_every and eval_env_factory is not None and it % eval_every == 0:
-            ev = evaluate(eval_env_factory, policy.actor, stage_cfg.eval_episodes)
+            ev = evaluate(eval_env_factory, policy.actor)
             for k, v in ev.items():
                 writer.add_scalar(f"eval/{k}", v, ppo.state.frames)
+            if stage_cfg.get("keep_best", True) and (best is None or evaluation_rank(ev) > evaluation_rank(best[1])):
+                best = (save_checkpoint(ckpt_dir / BEST_CHECKPOINT, payload()), ev, it, ppo.state.frames)
             if first_success is None and ev["completed_rate"] >= 1.0:
                 first_success = {
                     "iteration": it,
@@ -466,8 +476,15 @@ def train(
     if eval_every:
         result["first_success"] = first_success  # the first periodic evaluation where every rollout succeeded
     if eval_env_factory is not None:
-        result["eval"] = evaluate(eval_env_factory, policy.actor, stage_cfg.eval_episodes)
+        result["eval"] = evaluate(eval_env_factory, policy.actor)
         for k, v in result["eval"].items():
             writer.add_scalar(f"eval/{k}", v, ppo.state.frames)
+        if best is not None and evaluation_rank(best[1]) > evaluation_rank(result["eval"]):
+            # the final policy is worse than one seen before: the run's policy is that one (in memory too)
+            policy.actor_net.load_state_dict(load_checkpoint(best[0])["actor_net"])
+            result["eval_final"], result["eval"] = result["eval"], best[1]
+            result["checkpoint"] = str(best[0])
+            result["best"] = {"iteration": best[2], "frames": best[3]}
+            log.info("the final policy evaluates worse than the one after %d frames; keeping that one", best[3])
     writer.close()
     return result

@@ -65,7 +65,6 @@ def test_export_of_a_trained_residual_checkpoint(tmp_path):
         "sim.threads=1",
         "stage.env.num_envs=8",
         "stage.total_frames=128",
-        "stage.eval_episodes=1",
     ]
     imi, res = tmp_path / "imitator", tmp_path / "residual"
     run_app(["stage=imitator", "data=npz", "data.sequences=[grasp_lift_box]", *tiny, f"hydra.run.dir={imi}"], tmp_path)

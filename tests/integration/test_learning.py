@@ -19,7 +19,6 @@ def test_imitator_lowers_fingertip_error_on_synthetic_hand_only_data(tmp_path):
             "data.num_sequences=9",
             "stage.total_frames=300000",
             "stage.env.num_envs=256",
-            "stage.eval_episodes=1",
             "logger.progress=false",
             "seed=0",
             f"hydra.run.dir={run_dir}",

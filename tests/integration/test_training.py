@@ -55,3 +55,55 @@ def test_imitator_then_residual(tmp_path: Path):
     res3 = train_tiny(renv, rpol, rstage, tmp_path / "residual", {"task": "residual", "embodiment": "mano"})
     assert res3["iterations"] == 2
     assert all(torch.equal(a, b) for a, b in zip(frozen, net.base.parameters(), strict=True))
+
+
+def test_the_run_keeps_its_best_evaluated_policy_when_the_final_one_is_worse(tmp_path: Path, monkeypatch):
+    """Scripted evaluations: the one after iteration 2 survives longest, the final one less: the run's checkpoint and
+    in-memory policy are those of iteration 2. With ``keep_best=false`` the final policy stays."""
+    import maniptrans.rl.train as train_module
+    from maniptrans.config import CollectorConfig, LoggerConfig
+
+    emb = load_embodiment("mano")
+    seq, init = fk_sequence(("right",), T=30, with_object=True, return_init=True)
+    sim = OmegaConf.structured(SimConfig())
+
+    def run(keep_best: bool, out: Path):
+        survived = iter([10.0, 25.0, 12.0, 8.0, 12.0])  # iterations 1, 2, 3, 4, then the final evaluation
+        weights = []
+
+        def scripted(env_factory, actor):
+            weights.append([p.detach().clone() for p in policy.actor_net.parameters()])
+            return {"completed_rate": 0.0, "frames_survived": next(survived), "E_ft_cm": 2.0, "E_j_cm": 2.0}
+
+        monkeypatch.setattr(train_module, "evaluate", scripted)
+        env = TrackingEnv(emb, [seq], OmegaConf.structured(EnvConfig(num_envs=8)), sim, ["right"], [init])
+        policy = build_imitator_policy(env, TINY.network)
+        stage = ImitatorStageConfig(total_frames=8 * 8 * 4, checkpoint_every=10, eval_every=1, eval_initial=False)
+        stage.keep_best = keep_best
+        result = train_module.train(
+            env,
+            policy,
+            TINY,
+            OmegaConf.structured(CollectorConfig()),
+            OmegaConf.structured(LoggerConfig(progress=False)),
+            OmegaConf.structured(stage),
+            out,
+            {"task": "imitator", "embodiment": "mano", "side": "right"},
+            {},
+            lambda: env,
+        )
+        return result, weights, policy
+
+    result, weights, policy = run(True, tmp_path / "best")
+    assert result["eval"]["frames_survived"] == 25.0 and result["eval_final"]["frames_survived"] == 12.0
+    assert result["best"] == {"iteration": 2, "frames": 128} and Path(result["checkpoint"]).name == "best.pt"
+    kept = load_checkpoint(result["checkpoint"])["actor_net"]
+    now = policy.actor_net.state_dict()
+    assert all(torch.equal(kept[k], now[k]) for k in kept)  # the in-memory policy is the kept one
+    assert all(torch.equal(a, b) for a, b in zip(weights[1], policy.actor_net.parameters(), strict=True))
+    assert not all(torch.equal(a, b) for a, b in zip(weights[-1], policy.actor_net.parameters(), strict=True))
+    assert latest_checkpoint(tmp_path / "best" / "checkpoints").name == "ckpt_000004.pt"  # resume: the last one
+
+    result, _, _ = run(False, tmp_path / "final")
+    assert result["eval"]["frames_survived"] == 12.0 and "best" not in result
+    assert Path(result["checkpoint"]).name == "ckpt_000004.pt"

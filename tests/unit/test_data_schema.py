@@ -220,7 +220,8 @@ def test_press_tips_moves_near_tips_into_the_surface_and_leaves_far_ones():
     seq = tip_object_distances(seq, meshes)
     assert torch.allclose(seq.hands["right"].tip_object_dist[0], gaps, atol=1e-5)
     out = press_tips(seq, meshes, depth=0.003, reach=0.02, full=0.012)
-    d = out.hands["right"].tip_object_dist[0]
+    assert torch.equal(out.hands["right"].tip_object_dist, seq.hands["right"].tip_object_dist)  # the human's timing
+    d = tip_object_distances(out, meshes).hands["right"].tip_object_dist[0]
     # fully pressed: 8 mm and -2 mm -> -3 mm; half way (w = 0.5): 16 mm -> 6.5 mm; 5 cm untouched
     assert torch.allclose(d, torch.tensor([-0.003, 0.0065, 0.05, -0.003, -0.003]), atol=1e-5), d
     moved = out.hands["right"].joints - seq.hands["right"].joints
