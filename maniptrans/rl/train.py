@@ -9,7 +9,6 @@ and shows a progress bar; checkpoints are written atomically and ``resume`` cont
 from __future__ import annotations
 
 import logging
-import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -224,44 +223,47 @@ def _check_divergence(diverged: int, frames: int, batch: int, stage_cfg) -> None
 
 
 def evaluate(env_factory, actor) -> dict[str, float]:
-    """Deterministic rollouts from the first frame of the sequences (``training=False`` env: one rollout per env);
-    means of E_j, E_ft (cm) and the share of rollouts that reached the end of their reference (not Table 1's
-    success)."""
-    from tensordict.nn import InteractionType, set_interaction_type
+    """Deterministic rollouts from the first frame of the sequences (a ``training=False`` env: one rollout per env),
+    scored by :func:`maniptrans.eval.metrics.score`, the code of Table 1.
+
+    Returns:
+        ``success_rate``: Table 1's success (completed, and the paper's thresholds on E_r/E_t/E_j/E_ft);
+        ``completed_rate``: ran to the last reference frame without a termination; ``reached_end_rate``: reached the
+        frame ``success_margin`` before the last without a termination (the training episodes' ``reached_end``);
+        ``frames_survived``: mean recorded frames; ``E_j_cm``, ``E_ft_cm`` and with objects ``E_t_cm``,
+        ``E_r_deg``: means over the rollouts of their per-rollout means; ``episodes``.
+    """
+    from maniptrans.eval.metrics import score
+    from maniptrans.eval.rollout import record_rollouts
 
     env = env_factory()
-    with torch.no_grad(), set_interaction_type(InteractionType.DETERMINISTIC):
-        td = env.rollout(int(env.bank.length.max()), actor, break_when_any_done=False)
-    nxt = td["next"]
-    done = nxt["done"].squeeze(-1)
-    alive = (done.cumsum(-1) - done.long()) == 0  # frames up to and including the first done
+    metrics = [score(r) for r in record_rollouts(env, actor, "policy")]
+    margin = env.cfg.success_margin
 
-    def mean(key):
-        return float((nxt["info", key].squeeze(-1) * alive).sum() / alive.sum())
+    def mean(values) -> float:
+        values = [float(v) for v in values]
+        return sum(values) / len(values)
 
-    reached = (nxt["info", "reached_end"].squeeze(-1) & alive).any(-1).float().mean()
-    # ran to the last reference frame without a termination: what Table 1 needs before its error thresholds
-    # (reached_end also counts the success_margin frames before the end)
-    first_done = done & alive
-    completed = ((first_done & ~nxt["terminated"].squeeze(-1)).any(-1) | ~done.any(-1)).float().mean()
     out = {
-        "E_j_cm": mean("joint_error") * 100,
-        "E_ft_cm": mean("tip_error") * 100,
-        "reached_end_rate": float(reached),
-        "completed_rate": float(completed),
-        "episodes": int(td.batch_size[0]),
-        "frames_survived": float(alive.sum(-1).float().mean()),
+        "success_rate": mean(m.success for m in metrics),
+        "completed_rate": mean(not m.terminated for m in metrics),
+        # a terminated record's last frame is the failing one: frames - 1 reference frames reached
+        "reached_end_rate": mean(not m.terminated or m.frames - 1 >= m.seq_len - 1 - margin for m in metrics),
+        "episodes": len(metrics),
+        "frames_survived": mean(m.frames for m in metrics),
+        "E_j_cm": mean(m.E_j for m in metrics),
+        "E_ft_cm": mean(m.E_ft for m in metrics),
     }
     if env.num_objects:
-        out["E_t_cm"] = mean("object_pos_error") * 100
-        out["E_r_deg"] = math.degrees(mean("object_rot_error"))
+        out["E_t_cm"] = mean(m.E_t for m in metrics)
+        out["E_r_deg"] = mean(m.E_r for m in metrics)
     return out
 
 
-def evaluation_rank(ev: dict[str, float]) -> tuple[float, float, float]:
-    """Order of evaluations, higher is better: completed rollouts, then frames survived, then the lowest object
-    position error (the fingertip error without objects)."""
-    return ev["completed_rate"], ev["frames_survived"], -ev.get("E_t_cm", ev["E_ft_cm"])
+def evaluation_rank(ev: dict[str, float]) -> tuple[float, float, float, float]:
+    """Order of evaluations, higher is better: Table 1 successes, completed rollouts, frames survived, then the
+    lowest object position error (the fingertip error without objects)."""
+    return ev["success_rate"], ev["completed_rate"], ev["frames_survived"], -ev.get("E_t_cm", ev["E_ft_cm"])
 
 
 def train(
@@ -434,7 +436,7 @@ def train(
                 writer.add_scalar(f"eval/{k}", v, ppo.state.frames)
             if stage_cfg.get("keep_best", True) and (best is None or evaluation_rank(ev) > evaluation_rank(best[1])):
                 best = (save_checkpoint(ckpt_dir / BEST_CHECKPOINT, payload()), ev, it, ppo.state.frames)
-            if first_success is None and ev["completed_rate"] >= 1.0:
+            if first_success is None and ev["success_rate"] >= 1.0:
                 first_success = {
                     "iteration": it,
                     "frames": ppo.state.frames,

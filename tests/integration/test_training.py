@@ -73,7 +73,13 @@ def test_the_run_keeps_its_best_evaluated_policy_when_the_final_one_is_worse(tmp
 
         def scripted(env_factory, actor):
             weights.append([p.detach().clone() for p in policy.actor_net.parameters()])
-            return {"completed_rate": 0.0, "frames_survived": next(survived), "E_ft_cm": 2.0, "E_j_cm": 2.0}
+            return {
+                "success_rate": 0.0,
+                "completed_rate": 0.0,
+                "frames_survived": next(survived),
+                "E_ft_cm": 2.0,
+                "E_j_cm": 2.0,
+            }
 
         monkeypatch.setattr(train_module, "evaluate", scripted)
         env = TrackingEnv(emb, [seq], OmegaConf.structured(EnvConfig(num_envs=8)), sim, ["right"], [init])

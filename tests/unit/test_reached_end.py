@@ -39,8 +39,8 @@ def test_evaluation_counts_completed_rollouts_separately():
         return TrackingEnv(load_embodiment("mano"), [seq], cfg, sim, ["right"], [init])
 
     env = make()
-    ev = evaluate(lambda: env, RetargetOnlyPolicy(env), 1)
-    assert ev["completed_rate"] == 1.0 and ev["reached_end_rate"] == 1.0
+    ev = evaluate(lambda: env, RetargetOnlyPolicy(env))
+    assert ev["completed_rate"] == 1.0 and ev["reached_end_rate"] == 1.0 and ev["success_rate"] == 1.0
     # a policy that throws the hand away near the end: the hand termination fires in the last 3 frames
     env = make(success_margin=4)
     base = RetargetOnlyPolicy(env)
@@ -51,5 +51,5 @@ def test_evaluation_counts_completed_rollouts_separately():
             td["action"] = torch.ones_like(td["action"])
         return td
 
-    ev = evaluate(lambda: env, late_failure, 1)
-    assert ev["reached_end_rate"] == 1.0 and ev["completed_rate"] == 0.0, ev
+    ev = evaluate(lambda: env, late_failure)
+    assert ev["reached_end_rate"] == 1.0 and ev["completed_rate"] == 0.0 and ev["success_rate"] == 0.0, ev
