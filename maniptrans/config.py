@@ -27,6 +27,8 @@ KEYPOINT_NAMES: tuple[str, ...] = (
     ),
 )
 FINGERS: tuple[str, ...] = ("thumb", "index", "middle", "ring", "pinky")
+#: indices of the fingertip keypoints in :data:`KEYPOINT_NAMES`, thumb..pinky: (4, 8, 12, 16, 20)
+TIPS: tuple[int, ...] = tuple(KEYPOINT_NAMES.index(f"{f}_tip") for f in FINGERS)
 SIDES: tuple[str, ...] = ("right", "left")
 
 

@@ -11,6 +11,7 @@ import math
 
 import torch
 
+from maniptrans.config import TIPS
 from maniptrans.data.schema import HandTrajectory, ObjectTrajectory, Sequence, make_sequence
 from maniptrans.geometry import (
     matrix_to_quat,
@@ -22,7 +23,6 @@ from maniptrans.geometry import (
 )
 
 MIRROR = torch.diag(torch.tensor([-1.0, 1.0, 1.0]))  # world reflection used for left/right mirroring (x -> -x)
-TIPS = [4, 8, 12, 16, 20]
 _log = logging.getLogger(__name__)
 MIDDLE_PROXIMAL = 9
 

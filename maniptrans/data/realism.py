@@ -22,12 +22,12 @@ import numpy as np
 import trimesh
 
 from maniptrans.atomic import temp_path
+from maniptrans.config import TIPS
 from maniptrans.data.objects import object_mesh
 from maniptrans.data.preprocess import resample
 from maniptrans.data.schema import Sequence
 from maniptrans.geometry import quat_to_matrix
 
-TIPS = [4, 8, 12, 16, 20]
 INVALID_KINDS = ("nan", "zeros", "origin")
 
 

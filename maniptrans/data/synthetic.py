@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 
 import torch
 
-from maniptrans.config import SyntheticDataConfig
+from maniptrans.config import TIPS, SyntheticDataConfig
 from maniptrans.data.loaders import register_loader
 from maniptrans.data.objects import primitive_uri
 from maniptrans.data.preprocess import make_hand, make_object
@@ -41,7 +41,6 @@ KINDS = ("hand_only", "hand_object")
 TASKS = ("single", "bimanual_lift", "bimanual_two", "handover")
 SHAPES = ("box", "cylinder", "sphere")
 SIDES = ("right", "left")
-TIPS = (4, 8, 12, 16, 20)  # fingertip keypoints, thumb..pinky
 PALM = (0, 1, 5, 9, 13, 17)  # keypoints inside the palm
 #: parent of every keypoint (the 20 bones of the 21-keypoint skeleton)
 PARENTS = (-1, 0, 1, 2, 3, 0, 5, 6, 7, 0, 9, 10, 11, 0, 13, 14, 15, 0, 17, 18, 19)

@@ -21,7 +21,7 @@ import torch
 from omegaconf import OmegaConf
 from tqdm import tqdm
 
-from maniptrans.config import DATA_SCHEMAS, ObjectsConfig, SimConfig
+from maniptrans.config import DATA_SCHEMAS, TIPS, ObjectsConfig, SimConfig
 from maniptrans.data.preprocess import add_keypoint_noise
 from maniptrans.data.schema import Sequence
 from maniptrans.embodiments import Embodiment
@@ -37,7 +37,6 @@ log = logging.getLogger(__name__)
 
 #: built-in methods: ``env -> policy`` (``td -> td`` writing ``"action"``)
 BASELINES: dict[str, Callable[[TrackingEnv], Any]] = {"retarget_only": RetargetOnlyPolicy}
-TIPS = [4, 8, 12, 16, 20]
 
 
 @dataclass
