@@ -363,6 +363,10 @@ class NetworkConfig:
     trunk: list[int] = field(default_factory=lambda: [512, 128, 64])
     log_std_init: float = 0.0
     wrist_log_std_init: float | None = None  # separate initial log-std of the 6 wrist commands per hand
+    # residual networks: clamp the base action to the env's action bounds before adding the correction, so that the
+    # correction acts on joints the imitator drives past their limits (a departure from the paper; checkpoints
+    # without this key were trained without it)
+    clamp_base: bool = True
 
 
 @dataclass

@@ -79,21 +79,39 @@ class ResidualPolicyNet(nn.Module):
     near zero (gain ``head_gain``, e.g. 0.01) and its log-std at ``log_std_init`` (-1). The environment clamps the
     joint part of the sum to [-1, 1]; the wrist parts add up.
 
+    With ``bounds`` the base action is first clamped to them (the env's action bounds), which does not change what
+    the base alone does: a frozen imitator often asks for joint actions beyond [-1, 1] (a finger fully open or
+    closed), and a correction added to such a value is clamped away by the env until it outgrows the excess, so the
+    residual cannot explore that joint at all. The paper adds the unclamped base.
+
     Args:
         base: groups -> ``(B, A)`` base action (:class:`ImitatorBase`, :class:`GroupBase`, :class:`ZeroBase`).
         concat: normaliser over all groups.
         residual: the correction network (obs + base action -> residual loc).
         scale: residual bound (2).
+        bounds: ``(low, high)`` ``(A,)`` each, or None (the paper: no clamp).
     """
 
-    def __init__(self, base: nn.Module, concat: ObsConcat, residual: GaussianPolicyNet, scale: float = 2.0):
+    def __init__(
+        self,
+        base: nn.Module,
+        concat: ObsConcat,
+        residual: GaussianPolicyNet,
+        scale: float = 2.0,
+        bounds: tuple[torch.Tensor, torch.Tensor] | None = None,
+    ):
         super().__init__()
         self.base, self.concat, self.residual, self.scale = base, concat, residual, scale
+        self.clamp_base = bounds is not None
+        low, high = bounds if bounds is not None else (torch.zeros(0), torch.zeros(0))
+        self.register_buffer("low", low.float().clone(), persistent=False)  # from the env, not the checkpoint
+        self.register_buffer("high", high.float().clone(), persistent=False)
 
     def base_action(self, *groups: torch.Tensor) -> torch.Tensor:
-        """``(B, A)`` the base action (no gradient)."""
+        """``(B, A)`` the base action (no gradient), clamped to ``bounds`` when given."""
         with torch.no_grad():
-            return self.base(*groups)
+            base = self.base(*groups)
+            return torch.maximum(torch.minimum(base, self.high), self.low) if self.clamp_base else base
 
     def forward(self, *groups: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         base = self.base_action(*groups)

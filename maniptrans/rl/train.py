@@ -186,7 +186,10 @@ def build_residual_policy(
         log_std_init=initial_log_std(env, net_cfg, -1.0),
         head_gain=0.01,
     )
-    actor_net = ResidualPolicyNet(base_net, ObsConcat(obs_norm), residual)
+    clamp = net_cfg.get("clamp_base", False) if hasattr(net_cfg, "get") else getattr(net_cfg, "clamp_base", False)
+    spec = env.action_spec
+    bounds = (spec.space.low[0], spec.space.high[0]) if clamp else None
+    actor_net = ResidualPolicyNet(base_net, ObsConcat(obs_norm), residual, bounds=bounds)
     return _with_critic(env, net_cfg, actor_net, obs_norm, width, groups, dims)
 
 

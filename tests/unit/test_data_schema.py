@@ -203,8 +203,8 @@ def test_preprocess_chain_counts_and_distances():
 def test_press_tips_moves_near_tips_into_the_surface_and_leaves_far_ones():
     """A box of half-width 3 cm at the origin, rotated 90 deg about z; tips at 8 mm, 16 mm, 5 cm off the +x face and
     one 2 mm inside it: press to 3 mm depth with reach 2 cm, full at 1.2 cm."""
-    from maniptrans.data.objects import object_mesh
     from maniptrans.config import TIPS
+    from maniptrans.data.objects import object_mesh
     from maniptrans.data.preprocess import press_tips, tip_object_distances
 
     T, fps = 4, 60.0

@@ -43,3 +43,37 @@ def test_retarget_base_needs_the_retarget_observation():
         build_residual_policy(_env("residual"), NET, base="retarget")
     with pytest.raises(ValueError, match="expected one of"):
         build_residual_policy(_env("residual"), NET, base="oracle")
+
+
+def test_a_clamped_base_lets_the_correction_act_on_joints_the_base_drives_past_their_limits():
+    """A base of -1.9 on a joint: unclamped, a +0.5 correction leaves the env's clamped action at -1 (no effect);
+    clamped first, the same correction moves it to -0.5. Within the bounds both agree."""
+    from maniptrans.rl.residual import ResidualPolicyNet
+
+    env = _env("residual")
+    A = env.action_dim
+    base_value = torch.full((A,), 0.3)
+    base_value[7] = -1.9  # a joint the base drives past its lower limit
+
+    class Constant(torch.nn.Module):
+        def forward(self, *groups):
+            return base_value.expand(groups[0].shape[0], -1)
+
+    def net(clamp: bool) -> ResidualPolicyNet:
+        spec = env.action_spec
+        bounds = (spec.space.low[0], spec.space.high[0]) if clamp else None
+        policy = build_residual_policy(env, NET, base="none")
+        n = policy.actor_net
+        return ResidualPolicyNet(Constant(), n.concat, n.residual, bounds=bounds)
+
+    td = env.reset()
+    groups = [td["observation", g] for g in build_residual_policy(env, NET, base="none").groups]
+    correction = torch.full((A,), 0.5)
+    for clamp, expected in ((False, -1.0), (True, -0.5)):
+        n = net(clamp)
+        applied = (n.base_action(*groups)[0] + correction).clamp(-1, 1)  # what the env does with the joints
+        assert applied[7].item() == pytest.approx(expected)
+        assert applied[0].item() == pytest.approx(0.8)
+    assert build_residual_policy(env, NET, base="none").actor_net.clamp_base  # the default
+    old = OmegaConf.create({k: v for k, v in OmegaConf.to_container(NET).items() if k != "clamp_base"})
+    assert not build_residual_policy(env, old, base="none").actor_net.clamp_base  # checkpoints from before it
