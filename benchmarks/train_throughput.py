@@ -22,7 +22,6 @@ from pathlib import Path
 import torch
 from omegaconf import OmegaConf
 
-from maniptrans.app import _env_inits, _single_side
 from maniptrans.config import (
     AlgoConfig,
     CollectorConfig,
@@ -34,7 +33,9 @@ from maniptrans.config import (
     SyntheticDataConfig,
 )
 from maniptrans.data.loaders import load_data
+from maniptrans.data.preprocess import single_side
 from maniptrans.embodiments import load_embodiment
+from maniptrans.envs.reference import retargeted_inits
 from maniptrans.envs.tracking import TrackingEnv
 from maniptrans.rl.train import build_imitator_policy, build_residual_policy, train
 
@@ -87,14 +88,14 @@ def main() -> None:
     emb = load_embodiment("inspire")
     sim = OmegaConf.structured(SimConfig(threads=threads))
     hand_only = [
-        _single_side(s, "right")
+        single_side(s, "right")
         for s in load_data(OmegaConf.structured(SyntheticDataConfig(kind="hand_only", num_sequences=8, seconds=4.0)))
     ]
     sample = load_data(
         OmegaConf.structured(NpzDataConfig(path=str(ROOT / "datasets" / "samples"), sequences=["grasp_lift_box"]))
     )
-    inits_imitator = _env_inits(emb, hand_only, ["right"])
-    inits_residual = _env_inits(emb, sample, ["right"])
+    inits_imitator = retargeted_inits(emb, hand_only, ["right"])
+    inits_residual = retargeted_inits(emb, sample, ["right"])
     print(
         f"inspire right hand, {args.num_envs} envs, {args.iterations} PPO iterations per row, {threads} threads, "
         f"{os.cpu_count()} CPUs"

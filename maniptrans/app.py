@@ -104,35 +104,19 @@ def data_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     return {"output_dir": str(out_dir), "sequences": rows}
 
 
-def _env_inits(emb, seqs, sides):
-    """Initial robot states per sequence and side from retargeting (cached on disk)."""
-    from maniptrans.envs.reference import retargeted_inits
-
-    return retargeted_inits(emb, seqs, sides)
-
-
-def _single_side(seq, side: str):
-    """The sequence's ``side`` hand alone (mirroring the other hand when it lacks one); objects dropped."""
-    from maniptrans.data.preprocess import mirror
-    from maniptrans.data.schema import make_sequence
-
-    if side not in seq.sides:
-        seq = mirror(seq)
-    return make_sequence(
-        {side: seq.hands[side]}, name=seq.name, fps=seq.fps, source=seq.source, description=seq.description
-    )
-
-
 @register_stage("imitator")
 def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     """Train one imitator (stage 1) for ``stage.side`` on the hands of ``cfg.data``."""
     from maniptrans.data.loaders import load_data
+    from maniptrans.data.preprocess import single_side
+    from maniptrans.envs.config import evaluation_env_config
+    from maniptrans.envs.reference import retargeted_inits
     from maniptrans.envs.tracking import TrackingEnv
     from maniptrans.rl.train import build_imitator_policy, train
 
     emb = load_embodiment_from_cfg(cfg)
     side = cfg.stage.side
-    seqs = [_single_side(s, side) for s in load_data(cfg.data)]
+    seqs = [single_side(s, side) for s in load_data(cfg.data)]
     if not seqs:
         raise ValueError(
             f"data '{cfg.data.name}' gave no sequences for the imitator: all filtered out, or shorter than "
@@ -141,13 +125,16 @@ def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     n_held = max(1, len(seqs) // 10) if len(seqs) > 1 else 0  # the last 10% are held out for evaluation
     held_out = seqs[len(seqs) - n_held :] if n_held else seqs
     train_seqs = seqs[: len(seqs) - n_held] if n_held else seqs
-    env = TrackingEnv(emb, train_seqs, cfg.stage.env, cfg.sim, [side], _env_inits(emb, train_seqs, [side]), cfg.objects)
+    inits = retargeted_inits(emb, train_seqs, [side])
+    env = TrackingEnv(emb, train_seqs, cfg.stage.env, cfg.sim, [side], inits, cfg.objects)
     policy = build_imitator_policy(env, cfg.algo.network)
     # evaluation envs are small and short-lived: not worth compiling their terms
-    eval_cfg = OmegaConf.merge(cfg.stage.env, {"training": False, "num_envs": len(held_out), "compile": False})
+    eval_cfg = evaluation_env_config(cfg.stage.env, len(held_out))
 
     def eval_env():
-        return TrackingEnv(emb, held_out, eval_cfg, cfg.sim, [side], _env_inits(emb, held_out, [side]), cfg.objects)
+        return TrackingEnv(
+            emb, held_out, eval_cfg, cfg.sim, [side], retargeted_inits(emb, held_out, [side]), cfg.objects
+        )
 
     meta = {"task": "imitator", "embodiment": emb.name, "side": side, "sequences": [s.name for s in train_seqs]}
     result = train(
@@ -217,6 +204,8 @@ class TrainedResidual:
 
 def _train_residual(cfg: DictConfig, run_dir: Path) -> TrainedResidual:
     from maniptrans.data.loaders import load_data
+    from maniptrans.envs.config import evaluation_env_config
+    from maniptrans.envs.reference import retargeted_inits
     from maniptrans.envs.tracking import TrackingEnv
     from maniptrans.rl.train import RESIDUAL_BASES, build_residual_policy, train
 
@@ -235,7 +224,7 @@ def _train_residual(cfg: DictConfig, run_dir: Path) -> TrainedResidual:
             f"stage.sequence={wanted!r}: no such sequence with objects in data '{cfg.data.name}' (available: {names})"
         )
     seq = chosen[0]
-    inits = _env_inits(emb, [seq], seq.sides)
+    inits = retargeted_inits(emb, [seq], seq.sides)
     base = cfg.stage.base
     env_cfg = cfg.stage.env
     if base == "retarget":  # the residual corrects the retargeted action, which the env then observes
@@ -250,9 +239,7 @@ def _train_residual(cfg: DictConfig, run_dir: Path) -> TrainedResidual:
     algo = OmegaConf.merge(cfg.algo, {"warmup_epochs": max(cfg.algo.warmup_epochs, cfg.stage.warmup_epochs)})
 
     def make_env(**changes):
-        from maniptrans.envs.config import env_config_with
-
-        eval_cfg = env_config_with(env_cfg, **{"training": False, "num_envs": 1, "compile": False, **changes})
+        eval_cfg = evaluation_env_config(env_cfg, 1, **changes)
         return TrackingEnv(emb, [seq], eval_cfg, cfg.sim, seq.sides, inits, cfg.objects)
 
     meta = {

@@ -423,3 +423,13 @@ def preprocess(seqs: list[Sequence], cfg, meshes_for=None) -> list[Sequence]:
                 v = press_tips(v, meshes, cfg.press_depth, cfg.press_range, cfg.press_full)
             out.append(v)
     return out
+
+
+def single_side(seq: Sequence, side: str) -> Sequence:
+    """The sequence's ``side`` hand alone (mirroring the other hand when it lacks one); objects dropped (imitator
+    training data)."""
+    if side not in seq.sides:
+        seq = mirror(seq)
+    return make_sequence(
+        {side: seq.hands[side]}, name=seq.name, fps=seq.fps, source=seq.source, description=seq.description
+    )

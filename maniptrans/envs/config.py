@@ -108,3 +108,9 @@ def env_config_with(env_cfg, **changes):
     if dataclasses.is_dataclass(env_cfg) or OmegaConf.is_config(env_cfg):
         env_cfg = OmegaConf.to_container(OmegaConf.structured(env_cfg), resolve=True)
     return OmegaConf.merge(OmegaConf.structured(EnvConfig), {**dict(env_cfg), **changes})
+
+
+def evaluation_env_config(env_cfg, num_envs: int, **changes):
+    """``env_cfg`` for deterministic evaluation: ``training=False``, ``num_envs`` envs, terms not compiled (a few
+    short rollouts are not worth compiling), plus ``changes`` (see :func:`env_config_with`)."""
+    return env_config_with(env_cfg, training=False, num_envs=int(num_envs), compile=False, **changes)

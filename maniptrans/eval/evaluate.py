@@ -25,7 +25,7 @@ from maniptrans.config import DATA_SCHEMAS, TIPS, ObjectsConfig, SimConfig
 from maniptrans.data.preprocess import add_keypoint_noise
 from maniptrans.data.schema import Sequence
 from maniptrans.embodiments import Embodiment
-from maniptrans.envs.config import env_config_with, upgrade_env_config
+from maniptrans.envs.config import evaluation_env_config, upgrade_env_config
 from maniptrans.envs.reference import retargeted_inits
 from maniptrans.envs.tracking import TrackingEnv
 from maniptrans.eval.baselines import RetargetOnlyPolicy
@@ -46,13 +46,6 @@ class EnvSettings:
     env: Any  # EnvConfig
     sim: Any  # SimConfig
     objects: Any  # ObjectsConfig
-
-
-def evaluation_env_config(env_cfg, num_envs: int, task: str | None = None):
-    """``env_cfg`` (an ``EnvConfig`` node or dict) for deterministic evaluation: ``training=False``, ``num_envs``,
-    terms not compiled (a few short rollouts)."""
-    changes = {"training": False, "num_envs": int(num_envs), "compile": False}
-    return env_config_with(env_cfg, **changes, **({} if task is None else {"task": task}))
 
 
 def noisy(seq: Sequence, sigma: float, seed: int) -> Sequence:
@@ -140,7 +133,7 @@ class Evaluation:
 
     def _env(self, seqs: list[Sequence], settings: EnvSettings, task: str | None) -> TrackingEnv:
         sides = seqs[0].sides
-        env_cfg = evaluation_env_config(settings.env, len(seqs), task)
+        env_cfg = evaluation_env_config(settings.env, len(seqs), **({} if task is None else {"task": task}))
         return TrackingEnv(
             self.emb, seqs, env_cfg, settings.sim, sides, retargeted_inits(self.emb, seqs, sides), settings.objects
         )
@@ -209,7 +202,7 @@ def _find_sequence(name: str, pool: dict[str, Sequence], ck: dict, path: Path) -
     )
 
 
-def _checkpoint_jobs(stage, emb: Embodiment, pool: dict[str, Sequence], default: EnvSettings):
+def checkpoint_jobs(stage, emb: Embodiment, pool: dict[str, Sequence], default: EnvSettings):
     """``(method, [sequence], make_policy, settings)`` per checkpoint in ``stage.checkpoints``."""
     from maniptrans.rl.checkpoint import load_checkpoint
     from maniptrans.rl.loading import load_policy, method_name, resolve_checkpoints
@@ -280,7 +273,7 @@ def run_evaluation(cfg, run_dir: Path, emb: Embodiment) -> dict[str, Any]:
     settings = EnvSettings(stage.env, cfg.sim, cfg.objects)
     ev = Evaluation(emb, settings, stage.noise_sigma, stage.noise_seed, stage.score_clean, stage.max_frames)
     jobs = [(m, group, BASELINES[m], None) for m in stage.methods for group in group_sequences(seqs)]
-    jobs += _checkpoint_jobs(stage, emb, {s.name: s for s in all_seqs}, settings)
+    jobs += checkpoint_jobs(stage, emb, {s.name: s for s in all_seqs}, settings)
     if not jobs:
         raise ValueError(
             f"nothing to evaluate: no sequences selected from data '{cfg.data.name}' and no stage.checkpoints"

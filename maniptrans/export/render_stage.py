@@ -17,7 +17,7 @@ from omegaconf import OmegaConf
 
 from maniptrans.data.schema import Sequence
 from maniptrans.embodiments import Embodiment
-from maniptrans.envs.config import env_config_with
+from maniptrans.envs.config import evaluation_env_config
 
 log = logging.getLogger(__name__)
 
@@ -56,7 +56,7 @@ def record_one(cfg, emb: Embodiment, seq: Sequence):
     if stage.method not in BASELINES:
         raise ValueError(f"stage.method={stage.method!r}: not a built-in method; expected one of {sorted(BASELINES)}")
     task = "residual" if seq.object_names else "imitator"
-    env_cfg = env_config_with(stage.env, training=False, num_envs=1, task=task, compile=False)
+    env_cfg = evaluation_env_config(stage.env, 1, task=task)
     inits = retargeted_inits(emb, [seq], seq.sides)
     env = TrackingEnv(emb, [seq], env_cfg, cfg.sim, seq.sides, inits, cfg.objects)
     return record_rollouts(env, BASELINES[stage.method](env), stage.method, stage.max_frames, [seq])[0]

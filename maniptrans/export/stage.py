@@ -42,10 +42,10 @@ def _jobs(cfg, emb: Embodiment, settings: EnvSettings) -> list[tuple]:
     if stage.checkpoint:
         # the evaluation's resolution of checkpoints (sequence, training settings, method name), shared so that
         # export and evaluate roll a checkpoint out the same way
-        from maniptrans.eval.evaluate import _checkpoint_jobs
+        from maniptrans.eval.evaluate import checkpoint_jobs
 
         spec = OmegaConf.create({"checkpoints": [str(stage.checkpoint)]})
-        return _checkpoint_jobs(spec, emb, {s.name: s for s in seqs}, settings)
+        return checkpoint_jobs(spec, emb, {s.name: s for s in seqs}, settings)
     if stage.method not in BASELINES:
         raise ValueError(
             f"stage.method={stage.method!r}: not a built-in method ({sorted(BASELINES)}); "
