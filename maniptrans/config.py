@@ -364,9 +364,9 @@ class NetworkConfig:
     log_std_init: float = 0.0
     wrist_log_std_init: float | None = None  # separate initial log-std of the 6 wrist commands per hand
     # residual networks: clamp the base action to the env's action bounds before adding the correction, so that the
-    # correction acts on joints the imitator drives past their limits (a departure from the paper; checkpoints
-    # without this key were trained without it)
-    clamp_base: bool = True
+    # correction acts on joints the imitator drives past their limits (a departure from the paper, off: no gain
+    # measured on the suite's single-hand clips, README "Measured departures")
+    clamp_base: bool = False
 
 
 @dataclass

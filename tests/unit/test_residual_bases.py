@@ -74,6 +74,8 @@ def test_a_clamped_base_lets_the_correction_act_on_joints_the_base_drives_past_t
         applied = (n.base_action(*groups)[0] + correction).clamp(-1, 1)  # what the env does with the joints
         assert applied[7].item() == pytest.approx(expected)
         assert applied[0].item() == pytest.approx(0.8)
-    assert build_residual_policy(env, NET, base="none").actor_net.clamp_base  # the default
+    assert not build_residual_policy(env, NET, base="none").actor_net.clamp_base  # the paper's, the default
+    on = OmegaConf.merge(NET, {"clamp_base": True})
+    assert build_residual_policy(env, on, base="none").actor_net.clamp_base
     old = OmegaConf.create({k: v for k, v in OmegaConf.to_container(NET).items() if k != "clamp_base"})
     assert not build_residual_policy(env, old, base="none").actor_net.clamp_base  # checkpoints from before it
