@@ -136,7 +136,7 @@ def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
             emb, held_out, eval_cfg, cfg.sim, [side], retargeted_inits(emb, held_out, [side]), cfg.objects
         )
 
-    meta = {"task": "imitator", "embodiment": emb.name, "side": side, "sequences": [s.name for s in train_seqs]}
+    meta = {"task": "imitator", "embodiment": emb.name, "side": str(side), "sequences": [s.name for s in train_seqs]}
     result = train(
         env,
         policy,
@@ -146,7 +146,7 @@ def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
         cfg.stage,
         run_dir,
         meta,
-        OmegaConf.to_container(cfg, resolve=True),
+        OmegaConf.to_container(cfg, resolve=True, enum_to_str=True),
         eval_env,
     )
     print(
@@ -245,7 +245,7 @@ def _train_residual(cfg: DictConfig, run_dir: Path) -> TrainedResidual:
     meta = {
         "task": "residual",
         "env_task": env.task.config,
-        "base": base,
+        "base": str(base),
         "method": RESIDUAL_BASES[base],
         "embodiment": emb.name,
         "sides": seq.sides,
@@ -261,7 +261,7 @@ def _train_residual(cfg: DictConfig, run_dir: Path) -> TrainedResidual:
         cfg.stage,
         run_dir,
         meta,
-        OmegaConf.to_container(cfg, resolve=True),
+        OmegaConf.to_container(cfg, resolve=True, enum_to_str=True),
         make_env,
     )
     print(

@@ -6,6 +6,7 @@ a wrong type fails when Hydra composes the config, with Hydra's message naming t
 
 from __future__ import annotations
 
+import enum
 import os
 import socket
 from dataclasses import dataclass, field
@@ -30,6 +31,79 @@ FINGERS: tuple[str, ...] = ("thumb", "index", "middle", "ring", "pinky")
 #: indices of the fingertip keypoints in :data:`KEYPOINT_NAMES`, thumb..pinky: (4, 8, 12, 16, 20)
 TIPS: tuple[int, ...] = tuple(KEYPOINT_NAMES.index(f"{f}_tip") for f in FINGERS)
 SIDES: tuple[str, ...] = ("right", "left")
+
+
+# --------------------------------------------------------------------------------------------- choices
+# Each choice is an Enum field: a bad value fails when Hydra composes the config, naming the key and the choices.
+# Members compare equal to their strings.
+class Integrator(enum.StrEnum):
+    """MuJoCo's integrators."""
+
+    euler = "euler"
+    rk4 = "rk4"
+    implicit = "implicit"
+    implicitfast = "implicitfast"
+
+
+class FrictionCone(enum.StrEnum):
+    """MuJoCo's friction cones (elliptic is recommended for grasping)."""
+
+    pyramidal = "pyramidal"
+    elliptic = "elliptic"
+
+
+class Side(enum.StrEnum):
+    """A hand."""
+
+    right = "right"
+    left = "left"
+
+
+class Axis(enum.StrEnum):
+    """A coordinate axis."""
+
+    x = "x"
+    y = "y"
+    z = "z"
+
+
+class ResidualBase(enum.StrEnum):
+    """What a residual policy corrects: the imitators (ManipTrans), the retargeted action (Retarget+Residual) or
+    nothing (RL-Only)."""
+
+    imitator = "imitator"
+    retarget = "retarget"
+    none = "none"
+
+
+class KeypointOrder(enum.StrEnum):
+    """Orders of 21-keypoint hand tracks: OpenPose (= MediaPipe) or MANO's 16 joints then the 5 tips."""
+
+    openpose = "openpose"
+    mediapipe = "mediapipe"
+    mano = "mano"
+
+
+class QuatOrder(enum.StrEnum):
+    """Component order of quaternions in a file."""
+
+    wxyz = "wxyz"
+    xyzw = "xyzw"
+
+
+class KeypointView(enum.StrEnum):
+    """Where a rollout video draws the reference human keypoints."""
+
+    beside = "beside"
+    over = "over"
+    none = "none"
+
+
+class SyntheticKind(enum.StrEnum):
+    """What the synthetic generator makes."""
+
+    hand_only = "hand_only"
+    hand_object = "hand_object"
 
 
 def project_root() -> Path:
@@ -77,7 +151,7 @@ class SideConfig:
 
     urdf: str | None = None
     mirror_of: str | None = None
-    mirror_axis: str = "y"
+    mirror_axis: Axis = Axis.y
     prefix: str = ""
     body_map: dict[str, str] = field(default_factory=dict)  # this side's name for a body named in the YAML
     mirror_offsets: str | None = None
@@ -190,9 +264,9 @@ class SimConfig:
     threads: int = 0  # CPU backend worker threads (0: all cores); run independent jobs with 1 thread each
     timestep: float = 1.0 / 120.0
     substeps: int = 2
-    integrator: str = "implicitfast"
+    integrator: Integrator = Integrator.implicitfast
     iterations: int = 20
-    cone: str = "pyramidal"  # friction cone: pyramidal | elliptic (MuJoCo recommends elliptic for grasping)
+    cone: FrictionCone = FrictionCone.pyramidal  # friction cone (MuJoCo recommends elliptic for grasping)
     impratio: float = 1.0  # frictional-to-normal constraint impedance ratio (> 1 with elliptic cones: less slip)
     noslip_iterations: int = 0  # MuJoCo's post-solver no-slip iterations (0: off)
     # hand contact dimensionality: 3 (sliding friction), 4 (+ torsional: a box held between two palms touches each
@@ -272,9 +346,9 @@ class KeypointsDataConfig(DataConfig):
     """21-keypoint hand tracks from ``.npy``/``.pkl``/``.npz`` files (no objects)."""
 
     name: str = "keypoints"
-    order: str = "openpose"  # openpose | mediapipe (same order) | mano (16 MANO joints + 5 tips)
+    order: KeypointOrder = KeypointOrder.openpose  # mediapipe: the same order; mano: 16 MANO joints + 5 tips
     fps: float = 30.0  # native rate (the files carry none)
-    side: str = "right"
+    side: Side = Side.right
     scale: float = 1.0  # multiply coordinates to get metres
     key: str | None = None  # array key inside .npz/.pkl dicts (default: the only array, or 'joints')
     wrist_height: float = 0.15  # place tracks without global motion this high above the table (m)
@@ -285,12 +359,12 @@ class TracksDataConfig(DataConfig):
     """Hand joint tracks plus object poses and meshes, without MANO (``maniptrans.data.loaders.tracks``)."""
 
     name: str = "tracks"
-    order: str = "openpose"  # keypoint order: openpose | mediapipe (same) | mano (16 MANO joints + 5 tips)
+    order: KeypointOrder = KeypointOrder.openpose  # mediapipe: the same order; mano: 16 MANO joints + 5 tips
     fps: float = 30.0  # native rate, unless the file has an 'fps' key
     up_axis: str = "z"  # the dataset's up axis: z, -z, y, -y, x, -x
     unit_scale: float = 1.0  # multiply keypoints and translations to get metres (0.001 for mm)
     mesh_scale: float | None = None  # multiply mesh vertices to get metres (default: unit_scale)
-    quat_order: str = "wxyz"  # component order of (T, 7) object poses: wxyz | xyzw
+    quat_order: QuatOrder = QuatOrder.wxyz  # component order of (T, 7) object poses
     max_gap: int = 5  # invalid frames inside a clip: interpolate gaps up to this long, refuse longer ones
 
 
@@ -331,7 +405,7 @@ class SyntheticDataConfig(DataConfig):
     """Deterministic synthetic data from a seed (``maniptrans.data.synthetic``)."""
 
     name: str = "synthetic"
-    kind: str = "hand_object"  # hand_only | hand_object
+    kind: SyntheticKind = SyntheticKind.hand_object
     num_sequences: int = 4
     seconds: float = 2.0
     seed: int = 0
@@ -471,7 +545,7 @@ class ImitatorStageConfig(TrainStageConfig):
     """``stage=imitator``: train one imitator for ``side`` on hand-only data (mirrored data feed both sides)."""
 
     name: str = "imitator"
-    side: str = "right"
+    side: Side = Side.right
 
 
 @dataclass
@@ -484,7 +558,7 @@ class ResidualStageConfig(TrainStageConfig):
     warmup_epochs: int = 10  # linear learning-rate warm-up from 1e-6 (iterations)
     # what the residual corrects: imitator (ManipTrans), retarget (the Retarget+Residual baseline: the retargeted
     # action, observed through env task residual_retarget) or none (the RL-Only baseline: no imitator)
-    base: str = "imitator"
+    base: ResidualBase = ResidualBase.imitator
     # stage=transfer: what to write after training (maniptrans.export.report): table, export, video, plots
     outputs: list[str] = field(default_factory=list)
 
@@ -584,7 +658,7 @@ class RenderStageConfig(StageConfig):
     height: int = 480
     fps: float | None = None  # playback rate; default the control rate (real time)
     camera: str = "auto"  # auto (frames everything) | a scene camera (overview) | a camera id
-    keypoints: str = "beside"  # reference human keypoints: beside | over | none
+    keypoints: KeypointView = KeypointView.beside  # reference human keypoints
     keypoint_offset: float = 0.15  # m, sideways in the image, for ``beside``
     ghost: bool = True  # translucent object at its reference pose
     overlay: bool = True  # text: sequence, method, frame, errors so far

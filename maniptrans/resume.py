@@ -81,8 +81,10 @@ def check_resume_config(run_dir: Path, cfg: DictConfig) -> None:
     Raises:
         ValueError: the differing keys, each with the run's value and the new one.
     """
-    old = _flat(OmegaConf.to_container(OmegaConf.load(run_dir / "resolved_config.yaml"), resolve=True))
-    new = _flat(OmegaConf.to_container(cfg, resolve=True))
+    old = _flat(
+        OmegaConf.to_container(OmegaConf.load(run_dir / "resolved_config.yaml"), resolve=True, enum_to_str=True)
+    )
+    new = _flat(OmegaConf.to_container(cfg, resolve=True, enum_to_str=True))
     diff = [
         f"{k}: {old.get(k, '<absent>')!r} -> {new.get(k, '<absent>')!r}"
         for k in sorted(set(old) | set(new))

@@ -106,7 +106,7 @@ def env_config_with(env_cfg, **changes):
     from omegaconf import OmegaConf
 
     if dataclasses.is_dataclass(env_cfg) or OmegaConf.is_config(env_cfg):
-        env_cfg = OmegaConf.to_container(OmegaConf.structured(env_cfg), resolve=True)
+        env_cfg = OmegaConf.to_container(OmegaConf.structured(env_cfg), resolve=True, enum_to_str=True)
     return OmegaConf.merge(OmegaConf.structured(EnvConfig), {**dict(env_cfg), **changes})
 
 

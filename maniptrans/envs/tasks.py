@@ -110,7 +110,7 @@ def resolve_task_node(task: str | Mapping) -> dict:
     if isinstance(task, str):
         return task_config(task)
     if OmegaConf.is_config(task) or dataclasses.is_dataclass(task):  # a TaskConfig node or object
-        return OmegaConf.to_container(OmegaConf.structured(task), resolve=True)
+        return OmegaConf.to_container(OmegaConf.structured(task), resolve=True, enum_to_str=True)
     return dict(task)
 
 

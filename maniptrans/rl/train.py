@@ -358,7 +358,7 @@ def train(
             "groups": policy.groups,
             "dims": policy.dims,
             "action_dim": env.action_dim,
-            "network": OmegaConf.to_container(algo_cfg.network)
+            "network": OmegaConf.to_container(algo_cfg.network, enum_to_str=True)
             if OmegaConf.is_config(algo_cfg.network)
             else dict(algo_cfg.network.__dict__),
         },

@@ -81,7 +81,8 @@ def test_missing_key_and_unknown_order(tmp_path):
     np.savez(tmp_path / "k.npz", joints=np.zeros((5, 21, 3)))
     with pytest.raises(ValueError, match="missing key 'kp'"):
         get_loader("keypoints")(cfg(tmp_path / "k.npz", key="kp"))
-    with pytest.raises(ValueError, match="unknown keypoint order 'coco'"):
+    # an unknown order fails when the config is built, with the choices (an Enum field)
+    with pytest.raises(ValueError, match=r"Invalid value 'coco', expected one of \[openpose, mediapipe, mano\]"):
         get_loader("keypoints")(cfg(tmp_path / "k.npz", order="coco"))
 
 
