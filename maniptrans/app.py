@@ -228,9 +228,10 @@ def _train_residual(cfg: DictConfig, run_dir: Path) -> TrainedResidual:
     base = cfg.stage.base
     env_cfg = cfg.stage.env
     if base == "retarget":  # the residual corrects the retargeted action, which the env then observes
-        from maniptrans.envs.tasks import retarget_task_changes
+        from maniptrans.envs.config import env_config_with
+        from maniptrans.envs.tasks import with_retarget_observation
 
-        env_cfg = OmegaConf.merge(env_cfg, {"task": retarget_task_changes()})
+        env_cfg = env_config_with(env_cfg, task=with_retarget_observation(env_cfg.task))
     env = TrackingEnv(emb, [seq], env_cfg, cfg.sim, seq.sides, inits, cfg.objects)
     paths = {"right": cfg.stage.imitator_ckpt.right, "left": cfg.stage.imitator_ckpt.left}
     if base != "imitator":

@@ -184,8 +184,14 @@ def build_task(node: str | Mapping, where: str = "stage.env.task") -> Task:
     )
 
 
-def retarget_task_changes() -> dict:
-    """What turns a residual task node into Retarget+Residual's: the name and the ``retarget_action`` observation
-    group of ``conf/task/residual_retarget.yaml`` (merged into the stage's own task node, keeping its changes)."""
-    node = task_config("residual_retarget")
-    return {"name": node["name"], "observations": {"retarget_action": node["observations"]["retarget_action"]}}
+def with_retarget_observation(task: str | Mapping) -> dict:
+    """A residual task node turned into Retarget+Residual's: the name and the ``retarget_action`` observation group
+    of ``conf/task/residual_retarget.yaml`` added to it (keeping every change the node has)."""
+    node = resolve_task_node(task)
+    extra = task_config("residual_retarget")
+    node["name"] = extra["name"]
+    node["observations"] = {
+        **(node.get("observations") or {}),
+        **{"retarget_action": extra["observations"]["retarget_action"]},
+    }
+    return node

@@ -130,3 +130,34 @@ def test_bundled_bimanual_lift_succeeds_on_a_deterministic_rollout(tmp_path):
     assert episodes["maniptrans"]["success"] and episodes["maniptrans"]["frames"] == episodes["maniptrans"]["seq_len"]
     assert episodes["maniptrans"]["E_t"] < 1.0 and episodes["maniptrans"]["E_r"] < 15.0
     assert not episodes["retarget_only"]["success"]
+
+
+@pytest.mark.parametrize(("base", "method"), [("retarget", "retarget_residual"), ("none", "rl_only")])
+def test_the_transfer_stage_trains_each_baseline_with_task_changes_kept(tmp_path, base, method):
+    """The baselines through the main job, with a term changed on the command line: Retarget+Residual's task gets the
+    retargeted-action observation on top of the stage's own (changed) task node."""
+    run_dir = tmp_path / base
+    run_app(
+        [
+            f"stage.base={base}",
+            "stage.total_frames=512",
+            "stage.env.num_envs=8",
+            "stage.eval_initial=false",
+            "stage.outputs=[table]",
+            "stage.env.task.rewards.power=null",
+            "logger.progress=false",
+            f"hydra.run.dir={run_dir}",
+        ],
+        cwd=tmp_path,
+        timeout=1200,
+    )
+    result = json.loads((run_dir / "result.json").read_text())
+    assert {e["method"] for e in result["report"]["episodes"]} == {method, "retarget_only"}
+    import torch
+
+    meta = torch.load(result["checkpoint"], weights_only=False)["meta"]
+    assert meta["base"] == base and type(meta["base"]) is str
+    task = meta["env_task"]
+    assert task["rewards"]["power"] is None
+    assert ("retarget_action" in task["observations"]) == (base == "retarget")
+    assert task["name"] == ("residual_retarget" if base == "retarget" else "residual")
