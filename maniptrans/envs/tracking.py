@@ -246,23 +246,29 @@ class TrackingEnv(EnvBase):
         :meth:`ReferenceBank.frame`."""
         return self.bank.frame(self.seq if seq is None else seq, t, extra)
 
-    def _next_rows(self, ids: torch.Tensor | None = None) -> torch.Tensor:
-        """Packed reference rows at each env's next frame (what its observation shows), of every env or of envs
-        ``ids``; kept, as the next step's reward frame, in rows that a reset updates for its envs only."""
+    def next_reference_rows(self, ids: torch.Tensor | None = None) -> torch.Tensor:
+        """Packed reference rows ``(N, D)`` at each env's next frame (what its observation shows), of every env or of
+        envs ``ids``."""
         if ids is None:
-            self._next_cache = self.bank.lookup(self.seq, self.t + 1)
-            self._next_key = self.seq * self._key_stride + self.t + 1
-            return self._next_cache
-        rows = self.bank.lookup(self.seq[ids], self.t[ids] + 1)
-        self._next_cache[ids] = rows
-        self._next_key[ids] = self.seq[ids] * self._key_stride + self.t[ids] + 1
-        return rows
+            return self.bank.lookup(self.seq, self.t + 1)
+        return self.bank.lookup(self.seq[ids], self.t[ids] + 1)
 
-    def _current_rows(self) -> torch.Tensor:
-        """Packed reference rows at each env's frame ``t``: those kept by the last observation when they match."""
+    def reference_rows(self) -> torch.Tensor:
+        """Packed reference rows ``(N, D)`` at each env's frame ``t`` (what a step's rewards compare against): the
+        rows the last observation kept (:meth:`_keep_next_rows`) when they are still each env's, else a lookup."""
         if self._next_cache is not None and torch.equal(self._next_key, self.seq * self._key_stride + self.t):
             return self._next_cache
         return self.bank.lookup(self.seq, self.t)
+
+    def _keep_next_rows(self, rows: torch.Tensor, ids: torch.Tensor | None = None) -> None:
+        """Keep the next-frame rows just observed (of every env, or of envs ``ids``): after the step they are the
+        reward frame's, which :meth:`reference_rows` then reads without a second lookup."""
+        if ids is None:
+            self._next_cache = rows
+            self._next_key = self.seq * self._key_stride + self.t + 1
+        else:
+            self._next_cache[ids] = rows
+            self._next_key[ids] = self.seq[ids] * self._key_stride + self.t[ids] + 1
 
     # ------------------------------------------------------------------ reset
     def _reset_envs(self, ids: torch.Tensor) -> SimState | None:
@@ -401,8 +407,11 @@ class TrackingEnv(EnvBase):
         s = self.reader.read(self.backend, self.prev_points)
         self.prev_points = s.points.clone()
         self.state = s
+        rows = self.reference_rows()  # before the next rows replace the kept ones
+        next_rows = self.next_reference_rows()
+        self._keep_next_rows(next_rows)
         terms, failures, groups, self.no_contact, errors = self.step_terms(
-            s, self._current_rows(), self._next_rows(), self.no_contact, self.obs_ctx.gravity, self.curriculum.scale
+            s, rows, next_rows, self.no_contact, self.obs_ctx.gravity, self.curriculum.scale
         )
         check_after = self.cfg.check_after if self.cfg.check_after is not None else self.task.check_after
         terminated = (failures.any(-1) & (self.steps >= check_after)) | diverged
@@ -445,7 +454,9 @@ class TrackingEnv(EnvBase):
         else:
             state = state if state is not None else self.state.rows(ids)
             ctx = dataclasses.replace(self.obs_ctx, gravity=self.obs_ctx.gravity[ids])
-        ref = self.bank.unpack(self._next_rows(ids))
+        next_rows = self.next_reference_rows(ids)
+        self._keep_next_rows(next_rows, ids)
+        ref = self.bank.unpack(next_rows)
         return dict(zip(self.task.observations, observation_groups(self.task, state, ref, ctx), strict=True))
 
     def _output(

@@ -22,7 +22,7 @@ def moving_env(compile: bool) -> TrackingEnv:
 
 def test_compiled_step_terms_equal_the_eager_ones():
     env = moving_env(compile=True)
-    rows, next_rows, gravity = env._current_rows(), env._next_rows(), env.obs_ctx.gravity
+    rows, next_rows, gravity = env.reference_rows(), env.next_reference_rows(), env.obs_ctx.gravity
     compiled = env.step_terms(env.state, rows, next_rows, env.no_contact, gravity, 0.8)
     assert env.step_terms._compiled, "torch.compile fell back to eager: no C++ compiler?"
     fields = tuple(getattr(env.state, k) for k in STATE_FIELDS)
@@ -51,7 +51,7 @@ def test_a_failing_compiler_falls_back_to_eager(monkeypatch, caplog):
 
 def test_the_curriculum_scale_sets_the_hand_failure_threshold():
     env = moving_env(compile=False)
-    args = (env.state, env._current_rows(), env._next_rows(), env.no_contact, env.obs_ctx.gravity)
+    args = (env.state, env.reference_rows(), env.next_reference_rows(), env.no_contact, env.obs_ctx.gravity)
     hand = list(env.task.terminations).index("hand")
     tight, loose = env.step_terms(*args, 1e-3)[1][:, hand], env.step_terms(*args, 100.0)[1][:, hand]
     assert tight.all() and not loose.any()
@@ -62,7 +62,13 @@ def test_the_hand_contact_counter_counts_a_touching_palm():
     s = env.state
     s.contact_force = torch.zeros_like(s.contact_force)  # no contact body touches
     s.hand_contacts = torch.tensor([[0.0, 0.0], [2.0, 0.0], [0.0, 1.0], [3.0, 4.0]])  # the palms do, in some envs
-    args = (env._current_rows(), env._next_rows(), torch.full_like(env.no_contact, 2), env.obs_ctx.gravity, 0.8)
+    args = (
+        env.reference_rows(),
+        env.next_reference_rows(),
+        torch.full_like(env.no_contact, 2),
+        env.obs_ctx.gravity,
+        0.8,
+    )
     lost = env.step_terms(s, *args)[3]  # (N, H, 6): the five contact bodies, then the whole hand
     assert (lost[..., :5] == 3).all()  # the paper's scope: every finger lost contact
     assert lost[..., 5].tolist() == [[3, 3], [0, 3], [3, 0], [0, 0]]  # the hand's counter: the palms touch
