@@ -26,9 +26,9 @@ log = logging.getLogger(__name__)
 
 
 def gaussian_kl(loc0: torch.Tensor, scale0: torch.Tensor, loc1: torch.Tensor, scale1: torch.Tensor) -> torch.Tensor:
-    """Mean KL(old || new) of diagonal Gaussians ``(B, A)``."""
-    kl = torch.log(scale1 / scale0) + (scale0**2 + (loc0 - loc1) ** 2) / (2 * scale1**2) - 0.5
-    return kl.sum(-1).mean()
+    """Mean over the batch of KL(old || new) of diagonal Gaussians ``(B, A)`` (summed over the A dimensions)."""
+    old, new = torch.distributions.Normal(loc0, scale0), torch.distributions.Normal(loc1, scale1)
+    return torch.distributions.kl_divergence(old, new).sum(-1).mean()
 
 
 def bounds_loss(loc: torch.Tensor, bound: float = 1.0) -> torch.Tensor:
