@@ -37,7 +37,7 @@ from maniptrans.data.preprocess import single_side
 from maniptrans.embodiments import load_embodiment
 from maniptrans.envs.reference import retargeted_inits
 from maniptrans.envs.tracking import TrackingEnv
-from maniptrans.rl.train import build_imitator_policy, build_residual_policy, train
+from maniptrans.rl.train import TrainingRun, build_imitator_policy, build_residual_policy, train
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -53,18 +53,8 @@ def run(env, policy, algo, stage_cfg, meta: dict, iterations: int, run_dir: Path
     """Train for ``iterations`` PPO iterations (no checkpoints on the way, no evaluation)."""
     frames = env.cfg.num_envs * algo.horizon * iterations
     stage_cfg = OmegaConf.merge(stage_cfg, {"total_frames": frames, "checkpoint_every": 10**6})
-    return train(
-        env,
-        policy,
-        algo,
-        OmegaConf.structured(CollectorConfig()),
-        OmegaConf.structured(LoggerConfig(progress=False)),
-        stage_cfg,
-        run_dir,
-        meta,
-        {},
-        None,
-    )
+    collector, logger = OmegaConf.structured(CollectorConfig()), OmegaConf.structured(LoggerConfig(progress=False))
+    return train(TrainingRun(env, policy, algo, collector, logger, stage_cfg, run_dir, meta))
 
 
 def row(task: str, net: str, result: dict) -> str:

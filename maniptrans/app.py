@@ -112,7 +112,7 @@ def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     from maniptrans.envs.config import evaluation_env_config
     from maniptrans.envs.reference import retargeted_inits
     from maniptrans.envs.tracking import TrackingEnv
-    from maniptrans.rl.train import build_imitator_policy, train
+    from maniptrans.rl.train import TrainingRun, build_imitator_policy, train
 
     emb = load_embodiment_from_cfg(cfg)
     side = cfg.stage.side
@@ -137,17 +137,9 @@ def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
         )
 
     meta = {"task": "imitator", "embodiment": emb.name, "side": str(side), "sequences": [s.name for s in train_seqs]}
+    resolved = OmegaConf.to_container(cfg, resolve=True, enum_to_str=True)
     result = train(
-        env,
-        policy,
-        cfg.algo,
-        cfg.collector,
-        cfg.logger,
-        cfg.stage,
-        run_dir,
-        meta,
-        OmegaConf.to_container(cfg, resolve=True, enum_to_str=True),
-        eval_env,
+        TrainingRun(env, policy, cfg.algo, cfg.collector, cfg.logger, cfg.stage, run_dir, meta, resolved, eval_env)
     )
     print(
         f"imitator ({emb.name}, {side}): {result['frames']} frames in {result['wall_s']} s, "
@@ -207,7 +199,7 @@ def _train_residual(cfg: DictConfig, run_dir: Path) -> TrainedResidual:
     from maniptrans.envs.config import evaluation_env_config
     from maniptrans.envs.reference import retargeted_inits
     from maniptrans.envs.tracking import TrackingEnv
-    from maniptrans.rl.train import RESIDUAL_BASES, build_residual_policy, train
+    from maniptrans.rl.train import RESIDUAL_BASES, TrainingRun, build_residual_policy, train
 
     emb = load_embodiment_from_cfg(cfg)
     seqs = load_data(cfg.data)
@@ -253,17 +245,9 @@ def _train_residual(cfg: DictConfig, run_dir: Path) -> TrainedResidual:
         "sequence": seq.name,
         "imitators": paths,
     }
+    resolved = OmegaConf.to_container(cfg, resolve=True, enum_to_str=True)
     result = train(
-        env,
-        policy,
-        algo,
-        cfg.collector,
-        cfg.logger,
-        cfg.stage,
-        run_dir,
-        meta,
-        OmegaConf.to_container(cfg, resolve=True, enum_to_str=True),
-        make_env,
+        TrainingRun(env, policy, algo, cfg.collector, cfg.logger, cfg.stage, run_dir, meta, resolved, make_env)
     )
     print(
         f"residual ({emb.name}, {seq.name}): {result['frames']} frames in {result['wall_s']} s, "

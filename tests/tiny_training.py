@@ -5,7 +5,7 @@ from __future__ import annotations
 from omegaconf import OmegaConf
 
 from maniptrans.config import AlgoConfig, CollectorConfig, LoggerConfig, NetworkConfig
-from maniptrans.rl.train import train
+from maniptrans.rl.train import TrainingRun, train
 
 
 def tiny_algo(minibatch_size: int = 64):
@@ -23,15 +23,6 @@ def tiny_algo(minibatch_size: int = 64):
 
 def train_tiny(env, policy, stage, run_dir, meta, resolved=None, algo=None):
     """:func:`maniptrans.rl.train.train` with :func:`tiny_algo`, the sync collector and no evaluation env."""
-    return train(
-        env,
-        policy,
-        algo if algo is not None else tiny_algo(),
-        OmegaConf.structured(CollectorConfig()),
-        OmegaConf.structured(LoggerConfig(progress=False)),
-        stage,
-        run_dir,
-        meta,
-        resolved or {},
-        None,
-    )
+    collector, logger = OmegaConf.structured(CollectorConfig()), OmegaConf.structured(LoggerConfig(progress=False))
+    algo = algo if algo is not None else tiny_algo()
+    return train(TrainingRun(env, policy, algo, collector, logger, stage, run_dir, meta, resolved or {}))

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -269,35 +270,48 @@ def evaluation_rank(ev: dict[str, float]) -> tuple[float, float, float, float]:
     return ev["success_rate"], ev["completed_rate"], ev["frames_survived"], -ev.get("E_t_cm", ev["E_ft_cm"])
 
 
-def train(
-    env: TrackingEnv,
-    policy: Policy,
-    algo_cfg,
-    collector_cfg,
-    logger_cfg,
-    stage_cfg,
-    run_dir: Path,
-    meta: dict,
-    resolved_cfg: dict,
-    eval_env_factory=None,
-) -> dict[str, Any]:
-    """Train with PPO until ``stage_cfg.total_frames`` or the early stop; returns a summary.
+@dataclass
+class TrainingRun:
+    """What one training run needs.
 
-    Args:
+    Attributes:
         env: the training env.
         policy: from :func:`build_imitator_policy` or :func:`build_residual_policy`.
-        algo_cfg: ``AlgoConfig``.
-        collector_cfg: ``CollectorConfig``.
-        logger_cfg: ``LoggerConfig``.
-        stage_cfg: the stage config (total_frames, checkpointing, resume).
+        algo: ``AlgoConfig``.
+        collector: ``CollectorConfig``.
+        logger: ``LoggerConfig``.
+        stage: the stage config (``TrainStageConfig``: total_frames, checkpointing, resume, evaluations).
         run_dir: where TensorBoard logs and checkpoints go.
         meta: stored in checkpoints (embodiment, side, task, ...).
         resolved_cfg: the run's resolved config, stored in checkpoints.
         eval_env_factory: ``callable() -> env`` for the deterministic evaluations (None skips them): of the initial
-            policy (``stage_cfg.eval_initial``), every ``stage_cfg.eval_every`` iterations (TensorBoard ``eval/*``;
-            the first where every rollout succeeds is ``result["first_success"]``, and ``stage_cfg.stop_on_success``
-            ends training there) and of the final policy.
+            policy (``stage.eval_initial``), every ``stage.eval_every`` iterations (TensorBoard ``eval/*``; the first
+            where every rollout succeeds by Table 1 is ``result["first_success"]``, and ``stage.stop_on_success``
+            ends training there; ``stage.keep_best`` keeps the best) and of the final policy.
     """
+
+    env: TrackingEnv
+    policy: Policy
+    algo: Any
+    collector: Any
+    logger: Any
+    stage: Any
+    run_dir: Path
+    meta: dict
+    resolved_cfg: dict = field(default_factory=dict)
+    eval_env_factory: Callable[[], TrackingEnv] | None = None
+
+
+def train(run: TrainingRun) -> dict[str, Any]:
+    """Train with PPO until ``run.stage.total_frames`` or the early stop; returns a summary (``result.json``)."""
+    env, policy, algo_cfg, collector_cfg, logger_cfg = run.env, run.policy, run.algo, run.collector, run.logger
+    stage_cfg, run_dir, meta, resolved_cfg, eval_env_factory = (
+        run.stage,
+        Path(run.run_dir),
+        run.meta,
+        run.resolved_cfg,
+        run.eval_env_factory,
+    )
     ckpt_dir = Path(stage_cfg.checkpoint_dir)
     ckpt_dir = ckpt_dir if ckpt_dir.is_absolute() else run_dir / ckpt_dir
     loss_factory = hydra.utils.instantiate(algo_cfg.loss)

@@ -86,18 +86,12 @@ def test_the_run_keeps_its_best_evaluated_policy_when_the_final_one_is_worse(tmp
         policy = build_imitator_policy(env, TINY.network)
         stage = ImitatorStageConfig(total_frames=8 * 8 * 4, checkpoint_every=10, eval_every=1, eval_initial=False)
         stage.keep_best = keep_best
-        result = train_module.train(
-            env,
-            policy,
-            TINY,
-            OmegaConf.structured(CollectorConfig()),
-            OmegaConf.structured(LoggerConfig(progress=False)),
-            OmegaConf.structured(stage),
-            out,
-            {"task": "imitator", "embodiment": "mano", "side": "right"},
-            {},
-            lambda: env,
-        )
+        collector = OmegaConf.structured(CollectorConfig())
+        logger = OmegaConf.structured(LoggerConfig(progress=False))
+        meta = {"task": "imitator", "embodiment": "mano", "side": "right"}
+        run = train_module.TrainingRun(env, policy, TINY, collector, logger, OmegaConf.structured(stage), out, meta)
+        run.eval_env_factory = lambda: env
+        result = train_module.train(run)
         return result, weights, policy
 
     result, weights, policy = run(True, tmp_path / "best")
