@@ -23,7 +23,6 @@ import torch
 from omegaconf import OmegaConf
 
 from maniptrans.config import (
-    AlgoConfig,
     CollectorConfig,
     ImitatorStageConfig,
     LoggerConfig,
@@ -43,10 +42,17 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def algo_preset(name: str):
-    """``conf/algo/<name>.yaml`` over the schema defaults."""
-    preset = OmegaConf.load(ROOT / "conf" / "algo" / f"{name}.yaml")
-    preset.pop("defaults", None)
-    return OmegaConf.merge(OmegaConf.structured(AlgoConfig()), preset, {"early_stop_slope": None})
+    """``algo=<name>`` as the app composes it (``conf/algo/<name>.yaml`` over its schema), without the early stop."""
+    from hydra import compose, initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    from maniptrans.config import conf_dir, register_configs
+
+    register_configs()
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=[f"algo={name}", "algo.early_stop_slope=null"])
+    return cfg.algo
 
 
 def run(env, policy, algo, stage_cfg, meta: dict, iterations: int, run_dir: Path) -> dict:
