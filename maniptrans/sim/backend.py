@@ -24,6 +24,23 @@ BAD_STATE_WARNINGS = tuple(
 TIME_ORIGIN = 1.0
 
 
+class ViewedState:
+    """The state reads of a backend that binds the simulator's arrays once, as ``self._views`` (name -> a live
+    ``(N, ...)`` tensor): the CPU backend's ``mujoco.batch`` arrays, the GPU backend's float32 Warp arrays."""
+
+    qpos = property(lambda self: self._views["qpos"])
+    qvel = property(lambda self: self._views["qvel"])
+    ctrl = property(lambda self: self._views["ctrl"])
+    xpos = property(lambda self: self._views["xpos"])
+    xquat = property(lambda self: self._views["xquat"])
+    xipos = property(lambda self: self._views["xipos"])
+    site_xpos = property(lambda self: self._views["site_xpos"])
+    cvel = property(lambda self: self._views["cvel"])
+    actuator_force = property(lambda self: self._views["actuator_force"])
+    sensordata = property(lambda self: self._views["sensordata"])
+    time = property(lambda self: self._views["time"])
+
+
 class SimBackend(ABC):
     """``num_envs`` simulations of one MuJoCo model.
 

@@ -9,10 +9,10 @@ import mujoco.batch
 import numpy as np
 import torch
 
-from maniptrans.sim.backend import BAD_STATE_WARNINGS, TIME_ORIGIN, SimBackend
+from maniptrans.sim.backend import BAD_STATE_WARNINGS, TIME_ORIGIN, SimBackend, ViewedState
 
 
-class CPUBackend(SimBackend):
+class CPUBackend(ViewedState, SimBackend):
     """``num_envs`` simulations on a thread pool (``nthread=0``: all cores).
 
     State fields (qpos, qvel, ctrl) are zero-copy torch views of the batch's rows; derived fields (xpos, xquat,
@@ -52,18 +52,6 @@ class CPUBackend(SimBackend):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)  # torch warns about non-writable arrays
             return torch.from_numpy(self.batch.bind(name))
-
-    qpos = property(lambda self: self._views["qpos"])
-    qvel = property(lambda self: self._views["qvel"])
-    ctrl = property(lambda self: self._views["ctrl"])
-    xpos = property(lambda self: self._views["xpos"])
-    xquat = property(lambda self: self._views["xquat"])
-    xipos = property(lambda self: self._views["xipos"])
-    site_xpos = property(lambda self: self._views["site_xpos"])
-    cvel = property(lambda self: self._views["cvel"])
-    actuator_force = property(lambda self: self._views["actuator_force"])
-    sensordata = property(lambda self: self._views["sensordata"])
-    time = property(lambda self: self._views["time"])
 
     def step(self, nsub: int = 1) -> torch.Tensor:
         """See :meth:`SimBackend.step`; errors MuJoCo raises for some simulations, and its bad qpos/qvel/qacc/ctrl

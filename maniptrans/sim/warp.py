@@ -37,7 +37,7 @@ import numpy as np
 import torch
 import warp as wp
 
-from maniptrans.sim.backend import TIME_ORIGIN, SimBackend
+from maniptrans.sim.backend import TIME_ORIGIN, SimBackend, ViewedState
 
 #: overflow kinds that mean lost contacts or constraints (solver iteration limits are not counted)
 _LOST = int(
@@ -88,7 +88,7 @@ def default_contact_sizes(model: mujoco.MjModel, nconmax: int | None = None) -> 
     return nconmax, njmax
 
 
-class WarpBackend(SimBackend):
+class WarpBackend(ViewedState, SimBackend):
     """``num_envs`` simulations of one model on MuJoCo-Warp.
 
     Tensors are float32 (Warp's precision) live views on :attr:`device`; ``qpos``, ``qvel`` and ``ctrl`` are
@@ -176,19 +176,6 @@ class WarpBackend(SimBackend):
         self._mask = wp.to_torch(self._reset_mask)  # (N,) bool
         with self._on_warp():
             mjw.forward(self.m, self.d)  # every stage, as the CPU backend's initial mj_forward
-
-    # ------------------------------------------------------------------ state (num_envs, ...), float32 views
-    qpos = property(lambda self: self._views["qpos"])
-    qvel = property(lambda self: self._views["qvel"])
-    ctrl = property(lambda self: self._views["ctrl"])
-    xpos = property(lambda self: self._views["xpos"])
-    xquat = property(lambda self: self._views["xquat"])
-    xipos = property(lambda self: self._views["xipos"])
-    site_xpos = property(lambda self: self._views["site_xpos"])
-    cvel = property(lambda self: self._views["cvel"])
-    actuator_force = property(lambda self: self._views["actuator_force"])
-    sensordata = property(lambda self: self._views["sensordata"])
-    time = property(lambda self: self._views["time"])
 
     @property
     def overflow(self) -> torch.Tensor:
