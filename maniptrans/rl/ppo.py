@@ -27,7 +27,8 @@ log = logging.getLogger(__name__)
 
 def gaussian_kl(loc0: torch.Tensor, scale0: torch.Tensor, loc1: torch.Tensor, scale1: torch.Tensor) -> torch.Tensor:
     """Mean over the batch of KL(old || new) of diagonal Gaussians ``(B, A)`` (summed over the A dimensions)."""
-    old, new = torch.distributions.Normal(loc0, scale0), torch.distributions.Normal(loc1, scale1)
+    Normal = torch.distributions.Normal
+    old, new = Normal(loc0, scale0, validate_args=False), Normal(loc1, scale1, validate_args=False)
     return torch.distributions.kl_divergence(old, new).sum(-1).mean()
 
 
