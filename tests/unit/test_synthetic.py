@@ -10,14 +10,13 @@ import pytest
 import torch
 import trimesh
 
-from maniptrans.config import SyntheticDataConfig
+from maniptrans.config import TIPS, SyntheticDataConfig
 from maniptrans.data.loaders import get_loader
 from maniptrans.data.objects import object_mesh
 from maniptrans.data.synthetic import (
     FPS,
     PALM,
     TASKS,
-    TIPS,
     WORKSPACE,
     Primitive,
     bone_lengths,
