@@ -96,7 +96,6 @@ class PPO:
         params=None,
     ):
         self.actor, self.critic, self.cfg = actor, critic, cfg
-        self.dist_params = actor.module[0]  # the TensorDictModule writing loc and scale
         self.obs_norm, self.value_norm, self.obs_keys = obs_norm, value_norm, list(obs_keys)
         self.loss = loss_factory(actor_network=actor, critic_network=critic)
         value_module = TensorDictModule(
@@ -155,7 +154,7 @@ class PPO:
                 sub = flat[perm[start : start + mb]]
                 old_loc, old_scale = sub.get("loc").clone(), sub.get("scale").clone()
                 losses = self.loss(sub)
-                params = self.dist_params(sub.select(*self.dist_params.in_keys).clone())
+                params = self.actor.get_dist_params(sub.select(*self.obs_keys).clone())
                 loc, scale = params.get("loc"), params.get("scale")
                 b = bounds_loss(loc)
                 total = losses["loss_objective"] + losses["loss_critic"] + c.bounds_loss_coeff * b
