@@ -354,14 +354,14 @@ class TrackingEnv(EnvBase):
         ids = (mask | self.needs_reset).nonzero().flatten()
         new = self._reset_envs(ids)
         if self._reset_buffer is None or len(ids) == self.cfg.num_envs:
-            out = self._output(obs=self._observations())
+            out = self._reset_output(self._observations())
             self._reset_buffer = out.select("observation", *[("info", k) for k in RESET_INFO_KEYS]).clone()
         else:
             # TorchRL's EnvBase.reset keeps the other envs' values from its input (or zeros without them), so only
             # the reset rows are written, into a buffer of ours; its other rows are stale
             if len(ids):
                 obs = self._observations(ids, new)
-                self._reset_buffer[ids] = self._output(obs, ids=ids, state=new, nonzero_only=True)
+                self._reset_buffer[ids] = self._reset_output(obs, ids, new)
             out = self._reset_buffer
         false = torch.zeros(self.cfg.num_envs, 1, dtype=torch.bool)
         out.update({"done": false, "terminated": false.clone(), "truncated": false.clone()})
@@ -431,7 +431,7 @@ class TrackingEnv(EnvBase):
         self.needs_reset |= done
         obs = dict(zip(self.task.observations, groups, strict=True))
         fails = {k: failures[:, i] for i, k in enumerate(self.task.terminations)}
-        out = self._output(obs, terms, reached_end, diverged, fails, errors=errors)
+        out = self._step_output(obs, terms, reached_end, diverged, fails, errors)
         out.update(
             {
                 "reward": reward.float()[:, None],
@@ -459,33 +459,19 @@ class TrackingEnv(EnvBase):
         ref = self.bank.unpack(next_rows)
         return dict(zip(self.task.observations, observation_groups(self.task, state, ref, ctx), strict=True))
 
-    def _output(
+    def _info(
         self,
-        obs,
-        terms=None,
-        reached_end=None,
-        diverged=None,
-        fails=None,
-        ids: torch.Tensor | None = None,
-        state: SimState | None = None,
-        nonzero_only: bool = False,
+        rows,
+        state: SimState,
         errors: torch.Tensor | None = None,
-    ) -> TensorDict:
-        """The non-MDP outputs (observations, reward terms ``(N, T)``, info) of every env, or of envs ``ids`` only
-        (whose state is ``state`` when given).
-
-        With ``nonzero_only`` (a partial reset) the outputs that are zero right after a reset (reward terms, the end,
-        divergence, failures, episode steps) are left out: TorchRL's reset fills keys missing from the reset's
-        output with zeros in the reset rows, and a reset is cheaper by as many entries. ``errors`` ``(N, 4)``: the
-        tracking errors when already computed (see :func:`~maniptrans.envs.step_terms.tracking_errors`)."""
-        rows = slice(None) if ids is None else ids
-        N = self.cfg.num_envs if ids is None else len(ids)
-        if state is None:
-            state = self.state if ids is None else self.state.rows(ids)
+        reached_end: torch.Tensor | None = None,
+        diverged: torch.Tensor | None = None,
+        fails: dict[str, torch.Tensor] | None = None,
+    ) -> dict[str, torch.Tensor]:
+        """The ``info`` entries ``(K, 1)`` of env rows ``rows`` (a slice or ids) in ``state``; flags and failures
+        not given are False, tracking errors not given are computed at the current frame."""
         t, seq = self.t[rows], self.seq[rows]
-        zeros = torch.zeros(N, 1, dtype=torch.bool)
-        names = self.reward_term_names
-        terms = torch.zeros(N, len(names)) if terms is None else terms.float()
+        zeros = torch.zeros(len(t), 1, dtype=torch.bool)
         if errors is None:  # tracking errors (m, rad) at the current frame
             errors = tracking_errors(state, self.reference(t, seq), bool(self.num_objects))
         counters = torch.stack([t, self.steps[rows], seq], -1)  # a copy: the env's counters change in place
@@ -502,19 +488,44 @@ class TrackingEnv(EnvBase):
         }
         for k in self.task.terminations:
             info[f"fail_{k}"] = zeros if fails is None else fails[k][:, None]
-        if nonzero_only:
-            info = {k: info[k] for k in RESET_INFO_KEYS}
-            return TensorDict(
-                {"observation": TensorDict(obs, batch_size=[N]), "info": TensorDict(info, batch_size=[N])},
-                batch_size=[N],
-            )
+        return info
+
+    def _step_output(self, obs, terms, reached_end, diverged, fails, errors) -> TensorDict:
+        """Every env's non-MDP outputs after a step: observations, reward terms ``(N, T)`` and info."""
+        N = self.cfg.num_envs
+        info = self._info(slice(None), self.state, errors, reached_end, diverged, fails)
+        terms = terms.float()
+        columns = {k: terms[:, i : i + 1] for i, k in enumerate(self.reward_term_names)}
         return TensorDict(
             {
                 "observation": TensorDict(obs, batch_size=[N]),
-                "reward_terms": TensorDict({k: terms[:, i : i + 1] for i, k in enumerate(names)}, batch_size=[N]),
+                "reward_terms": TensorDict(columns, batch_size=[N]),
                 "info": TensorDict(info, batch_size=[N]),
             },
             batch_size=[N],
+        )
+
+    def _reset_output(self, obs, ids: torch.Tensor | None = None, state: SimState | None = None) -> TensorDict:
+        """The outputs right after a reset: of every env (reward terms and flags zero), or of the reset envs ``ids``
+        only (in ``state``) with just the entries that are not zero then (:data:`RESET_INFO_KEYS`): TorchRL's reset
+        fills the missing keys with zeros in the reset rows, and a partial reset is cheaper by as many entries."""
+        if ids is None:
+            N = self.cfg.num_envs
+            info = self._info(slice(None), self.state)
+            zeros = torch.zeros(N, 1)
+            return TensorDict(
+                {
+                    "observation": TensorDict(obs, batch_size=[N]),
+                    "reward_terms": TensorDict({k: zeros.clone() for k in self.reward_term_names}, batch_size=[N]),
+                    "info": TensorDict(info, batch_size=[N]),
+                },
+                batch_size=[N],
+            )
+        N = len(ids)
+        info = self._info(ids, state if state is not None else self.state.rows(ids))
+        info = {k: info[k] for k in RESET_INFO_KEYS}
+        return TensorDict(
+            {"observation": TensorDict(obs, batch_size=[N]), "info": TensorDict(info, batch_size=[N])}, batch_size=[N]
         )
 
     def _set_seed(self, seed: int | None) -> None:

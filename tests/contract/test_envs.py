@@ -108,7 +108,7 @@ def test_partial_reset_matches_a_full_recompute():
     reset = mask | env.needs_reset  # envs that finished are reset too
     before = td.clone()
     out = env.reset(td.clone().update({"_reset": mask[:, None]}))
-    full = env._output(obs=env._observations())
+    full = env._reset_output(env._observations())  # every env recomputed as if all were reset
     for key in full["observation"].keys():
         got, want = out["observation", key], full["observation", key]
         assert torch.allclose(got[mask], want[mask], atol=1e-6), key
