@@ -8,10 +8,11 @@ reward, termination and curriculum term is one entry ``name: {_target_: <functio
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from typing import Any
 
-from omegaconf import MISSING
+from omegaconf import MISSING, OmegaConf
 
 
 @dataclass
@@ -68,8 +69,10 @@ LEGACY_TERMINATION_KEYS = {
     "contact_ref_distance": ("contact", "ref_distance"),
     "contact_frames": ("contact", "frames"),
     "contact_scope": ("contact", "scope"),
-    **{k: ("sanity", k) for k in ("max_wrist_vel", "max_wrist_ang_vel", "max_joint_vel", "max_object_vel")},
-    "max_object_ang_vel": ("sanity", "max_object_ang_vel"),
+    **{
+        k: ("sanity", k)
+        for k in ("max_wrist_vel", "max_wrist_ang_vel", "max_joint_vel", "max_object_vel", "max_object_ang_vel")
+    },
 }
 
 
@@ -101,10 +104,6 @@ def upgrade_env_config(env: dict) -> dict:
 def env_config_with(env_cfg, **changes):
     """``env_cfg`` (an ``EnvConfig`` node, object or dict) with ``changes``, as an ``EnvConfig`` node. A ``task``
     among the changes replaces the task node as a whole (a name, or a node), rather than merging into it."""
-    import dataclasses
-
-    from omegaconf import OmegaConf
-
     if dataclasses.is_dataclass(env_cfg) or OmegaConf.is_config(env_cfg):
         env_cfg = OmegaConf.to_container(OmegaConf.structured(env_cfg), resolve=True, enum_to_str=True)
     return OmegaConf.merge(OmegaConf.structured(EnvConfig), {**dict(env_cfg), **changes})

@@ -39,6 +39,8 @@ class Curriculum:
         self.terms, self.training = terms, training
         self.frames = 0
         self._final = {k: float(fn(math.inf)) for k, fn in terms.items()}
+        #: whether gravity or object friction follow a schedule (only in training); read every step
+        self.ramps_physics = training and bool({GRAVITY, OBJECT_FRICTION} & set(terms))
 
     def advance(self, n: int = 1) -> None:
         """Count ``n`` more control steps."""
@@ -60,8 +62,3 @@ class Curriculum:
         if THRESHOLD_SCALE not in self.terms:
             return 1.0
         return self.value(THRESHOLD_SCALE) / self._final[THRESHOLD_SCALE]
-
-    @property
-    def ramps_physics(self) -> bool:
-        """Whether gravity or object friction follow a schedule (only in training)."""
-        return self.training and bool({GRAVITY, OBJECT_FRICTION} & set(self.terms))

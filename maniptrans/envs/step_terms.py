@@ -121,8 +121,7 @@ class StepTerms:
             hand = hand | (s.hand_contacts > 0)[..., None]  # any body of the hand, palm included
         touching = torch.cat([touching, hand], -1)
         no_contact = torch.where(touching, torch.zeros_like(no_contact), no_contact + 1)
-        c = self.reward_ctx
-        p = TerminationContext(scale, self.group_threshold, c.group_mask, no_contact)
+        p = TerminationContext(scale, self.group_threshold, self.reward_ctx.group_mask, no_contact)
         failures = [fn(s, ref, p) for fn in self.task.terminations.values()]
         failures = torch.stack(failures, -1) if failures else torch.zeros(len(ref_rows), 0, dtype=torch.bool)
         ctx = dataclasses.replace(self.obs_ctx, gravity=gravity)
