@@ -153,11 +153,23 @@ def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
 def transfer_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     """The main job: the residual stage on a bundled sample with the bundled imitators, then deterministic
     rollouts of the trained policy and of Retarget-Only, scored (Table 1), exported (DexManipNet), rendered (MP4)
-    and plotted (tracking errors, training curves), as ``stage.outputs`` asks."""
+    and plotted (tracking errors, training curves), as ``stage.outputs`` asks. In dataset mode
+    (``stage.output_dir`` or ``stage.num_shards`` > 1), every sequence of one shard of ``data``
+    (``maniptrans.dataset_transfer``)."""
+    from maniptrans.dataset_transfer.runner import dataset_mode, transfer_shard
+
+    if dataset_mode(cfg.stage):
+        return transfer_shard(cfg, run_dir, load_embodiment_from_cfg(cfg))
+    return transfer_sequence(cfg, run_dir)
+
+
+def transfer_sequence(cfg: DictConfig, run_dir: Path, seq=None, embodiment=None) -> dict[str, Any]:
+    """Train, roll out, score and write the outputs of one sequence (``seq``, or ``stage.sequence`` of ``data``)
+    into ``run_dir``; see :func:`transfer_stage`. Returns the training result with ``report`` added."""
     from maniptrans.eval.baselines import RetargetOnlyPolicy
     from maniptrans.export.report import write_report
 
-    trained = _train_residual(cfg, run_dir)
+    trained = _train_residual(cfg, run_dir, seq, embodiment)
     result, seq = trained.result, trained.seq
     retarget_env = trained.make_env()  # Retarget-Only on the same sequence and task, for comparison
     methods = {
@@ -174,6 +186,7 @@ def transfer_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
         sim_cfg=cfg.sim,
     )
     result["report"] = report
+    result["objects"] = trained.objects
     print(f"\ntransfer of '{seq.name}' to {trained.embodiment.name} (deterministic rollouts):")
     print(report["table_markdown"])
     print(f"outputs in {run_dir}:")
@@ -192,17 +205,15 @@ class TrainedResidual:
     seq: Any
     meta: dict[str, Any]
     make_env: Callable[..., Any]  # (**env changes) -> a fresh one-env evaluation env of the trained task
+    objects: list[dict[str, Any]]  # per simulated object: name, mass (kg), largest extent (m)
 
 
-def _train_residual(cfg: DictConfig, run_dir: Path) -> TrainedResidual:
-    from maniptrans.data.loaders import load_data
-    from maniptrans.envs.config import evaluation_env_config
-    from maniptrans.envs.reference import retargeted_inits
-    from maniptrans.envs.tracking import TrackingEnv
-    from maniptrans.rl.train import RESIDUAL_BASES, TrainingRun, build_residual_policy, train
+def select_sequence(cfg: DictConfig, seqs: list) -> Any:
+    """The sequence ``stage.sequence`` names in ``seqs`` (default: the first with objects).
 
-    emb = load_embodiment_from_cfg(cfg)
-    seqs = load_data(cfg.data)
+    Raises:
+        ValueError: ``seqs`` is empty, or holds no such sequence with objects (the message lists the names).
+    """
     wanted = cfg.stage.sequence
     chosen = [s for s in seqs if (s.name == wanted if wanted else s.object_names)]
     if not seqs:
@@ -215,7 +226,18 @@ def _train_residual(cfg: DictConfig, run_dir: Path) -> TrainedResidual:
         raise ValueError(
             f"stage.sequence={wanted!r}: no such sequence with objects in data '{cfg.data.name}' (available: {names})"
         )
-    seq = chosen[0]
+    return chosen[0]
+
+
+def _train_residual(cfg: DictConfig, run_dir: Path, seq=None, emb=None) -> TrainedResidual:
+    from maniptrans.data.loaders import load_data
+    from maniptrans.envs.config import evaluation_env_config
+    from maniptrans.envs.reference import retargeted_inits
+    from maniptrans.envs.tracking import TrackingEnv
+    from maniptrans.rl.train import RESIDUAL_BASES, TrainingRun, build_residual_policy, train
+
+    emb = emb or load_embodiment_from_cfg(cfg)
+    seq = seq if seq is not None else select_sequence(cfg, load_data(cfg.data))
     inits = retargeted_inits(emb, [seq], seq.sides)
     base = cfg.stage.base
     env_cfg = cfg.stage.env
@@ -253,7 +275,12 @@ def _train_residual(cfg: DictConfig, run_dir: Path) -> TrainedResidual:
         f"residual ({emb.name}, {seq.name}): {result['frames']} frames in {result['wall_s']} s, "
         f"eval reached-end rate {result['eval']['reached_end_rate']:.2f}; checkpoint {result['checkpoint']}"
     )
-    return TrainedResidual(result, policy.actor, emb, seq, meta, make_env)
+    m = env.scene.model
+    objects = [
+        {"name": name, "mass_kg": float(m.body_mass[o.body]), "size_m": float(max(o.obj.mesh.extents))}
+        for name, o in env.scene.objects.items()
+    ]
+    return TrainedResidual(result, policy.actor, emb, seq, meta, make_env, objects)
 
 
 @register_stage("residual")
@@ -261,6 +288,22 @@ def residual_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     """Train a residual policy (stage 2) on one sequence of ``cfg.data`` on top of frozen imitators (or, with
     ``stage.base``, on the retargeted action or on nothing: the Retarget+Residual and RL-Only baselines)."""
     return _train_residual(cfg, run_dir).result
+
+
+@register_stage("collect")
+def collect_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
+    """Merge a dataset transfer (``stage.output_dir``) into one DexManipNet dataset, ``leaderboard.csv``,
+    ``summary.md`` and plots, and print its progress; ``stage.watch`` refreshes until nothing is left to run."""
+    from maniptrans.dataset_transfer.collect import collect, progress_line, watch
+
+    out = Path(str(cfg.stage.output_dir)).expanduser().resolve()
+    result = watch(out, cfg.stage.watch) if cfg.stage.watch else collect(out)
+    if not cfg.stage.watch:
+        print(progress_line(result["progress"]))
+    print(f"merged dataset: {result['dataset']['root']} ({len(result['dataset']['sequences'])} sequences)")
+    for name, path in result["files"].items():
+        print(f"  {name:<16}{path}")
+    return result
 
 
 @register_stage("evaluate")
@@ -300,8 +343,9 @@ def run(cfg: DictConfig) -> dict[str, Any]:
     route_mujoco_warnings()  # into the run's log
 
     torch.manual_seed(cfg.seed)  # network initialisation and action sampling; envs seed from stage.env.seed
-    if cfg.sim.threads:
-        torch.set_num_threads(cfg.sim.threads)
+    from maniptrans.config import available_cores
+
+    torch.set_num_threads(cfg.sim.threads or available_cores())
     from hydra.core.hydra_config import HydraConfig
 
     run_dir = Path(HydraConfig.get().runtime.output_dir) if HydraConfig.initialized() else Path.cwd()

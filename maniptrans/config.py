@@ -261,7 +261,7 @@ class SimConfig:
     """Physics settings shared by every backend."""
 
     backend: str = "cpu"
-    threads: int = 0  # CPU backend worker threads (0: all cores); run independent jobs with 1 thread each
+    threads: int = 0  # CPU backend and torch threads (0: config.available_cores(), the process's share of the machine)
     timestep: float = 1.0 / 120.0
     substeps: int = 2
     integrator: Integrator = Integrator.implicitfast
@@ -563,6 +563,36 @@ class ResidualStageConfig(TrainStageConfig):
     outputs: list[str] = field(default_factory=list)
 
 
+@dataclass
+class TransferStageConfig(ResidualStageConfig):
+    """``stage=transfer``: the main job. With ``stage.sequence`` it transfers one sequence into the run directory;
+    in dataset mode (``stage.output_dir`` set, or ``stage.num_shards`` > 1) it transfers every sequence with objects
+    of ``data`` (filter them with ``data.sequences``) in shard ``stage.shard`` of ``stage.num_shards``, each into
+    ``<output_dir>/<sequence>/`` with an atomic status record; a rerun skips the ``done`` ones and resumes the
+    others from their last checkpoint (``maniptrans/dataset_transfer``)."""
+
+    name: str = "transfer"
+    num_shards: int = 1  # the sequence set is split into this many deterministic shards (round robin by name)
+    shard: int = 0  # which shard this job transfers (0 .. num_shards - 1); sweep it: 'stage.shard=range(8)'
+    # the folder every shard of a dataset transfer writes under (relative paths: to the working directory); null
+    # with num_shards > 1: outputs/transfers/<data.name>_<embodiment.name>
+    output_dir: str | None = None
+    # how many times a sequence that failed (an error, not a policy that missed) is retried by later runs
+    max_attempts: int = 3
+
+
+@dataclass
+class CollectStageConfig(StageConfig):
+    """``stage=collect``: merge a dataset transfer's sequence folders into one DexManipNet dataset, a leaderboard, a
+    summary and plots; it works while shards still run and says what is missing (``maniptrans/dataset_transfer``)."""
+
+    name: str = "collect"
+    output_dir: str = MISSING  # the dataset transfer's stage.output_dir
+    # seconds between refreshes of the progress counts (done / failed / running / pending, ETA) until nothing is
+    # left to run; null: collect once
+    watch: float | None = None
+
+
 # --------------------------------------------------------------------------------------------- stages
 @dataclass
 class InfoStageConfig(StageConfig):
@@ -706,6 +736,8 @@ def register_configs() -> None:
     cs.store(group="stage", name="data_schema", node=DataStageConfig)
     cs.store(group="stage", name="imitator_schema", node=ImitatorStageConfig)
     cs.store(group="stage", name="residual_schema", node=ResidualStageConfig)
+    cs.store(group="stage", name="transfer_schema", node=TransferStageConfig)
+    cs.store(group="stage", name="collect_schema", node=CollectStageConfig)
     cs.store(group="stage", name="render_schema", node=RenderStageConfig)
     cs.store(group="stage", name="export_schema", node=ExportStageConfig)
     cs.store(group="stage", name="evaluate_schema", node=EvaluateStageConfig)
@@ -729,6 +761,17 @@ def output_root(cwd: Path | None = None) -> Path:
     cwd = (cwd or Path.cwd()).resolve()
     root = project_root().resolve()
     return root / "outputs" if cwd == root or root in cwd.parents else cwd / "outputs"
+
+
+def available_cores() -> int:
+    """The cores this process may use: its CPU affinity (a SLURM or container cpuset), capped by
+    ``OMP_NUM_THREADS`` when set (joblib, Ray and submitit workers set it to their share of the machine)."""
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - macOS, Windows
+        cores = os.cpu_count() or 1
+    omp = os.environ.get("OMP_NUM_THREADS", "")
+    return max(1, min(cores, int(omp))) if omp.isdigit() and int(omp) > 0 else cores
 
 
 def run_id() -> str:

@@ -75,8 +75,9 @@ def _flat(d: Any, prefix: str = "") -> dict[str, Any]:
     return {prefix[:-1]: d}
 
 
-def check_resume_config(run_dir: Path, cfg: DictConfig) -> None:
-    """Refuse to resume ``run_dir`` with a config that differs in anything but :data:`RESUMABLE_CHANGES`.
+def check_resume_config(run_dir: Path, cfg: DictConfig, allowed: tuple[str, ...] = RESUMABLE_CHANGES) -> None:
+    """Refuse to resume ``run_dir`` with a config that differs in anything but the ``allowed`` keys
+    (default :data:`RESUMABLE_CHANGES`).
 
     Raises:
         ValueError: the differing keys, each with the run's value and the new one.
@@ -88,10 +89,10 @@ def check_resume_config(run_dir: Path, cfg: DictConfig) -> None:
     diff = [
         f"{k}: {old.get(k, '<absent>')!r} -> {new.get(k, '<absent>')!r}"
         for k in sorted(set(old) | set(new))
-        if k not in RESUMABLE_CHANGES and old.get(k, "<absent>") != new.get(k, "<absent>")
+        if k not in allowed and old.get(k, "<absent>") != new.get(k, "<absent>")
     ]
     if diff:
         raise ValueError(
             f"stage.resume={run_dir}: the config differs from the run's in more than the budget "
-            f"({', '.join(RESUMABLE_CHANGES)} may change):\n  " + "\n  ".join(diff)
+            f"({', '.join(allowed)} may change):\n  " + "\n  ".join(diff)
         )

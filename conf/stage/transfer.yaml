@@ -2,8 +2,12 @@
 # policy on the bundled pretrained imitators, then roll out the trained policy and Retarget-Only deterministically,
 # score them (table.md/csv), export the rollout (dexmanipnet/), render it (rollout.mp4) and plot
 # (tracking_errors.png, training_curves.png). About 2.5 minutes on 2 CPU cores (134 s measured, 400k frames).
+# A whole dataset: set stage.output_dir (or stage.num_shards > 1) and every sequence with objects of `data` is
+# transferred, one folder each with a status record, in shard stage.shard; sweep the shards on any launcher:
+#   python -m maniptrans -m data=... stage.num_shards=8 'stage.shard=range(8)' hydra/launcher=local
+# then merge them: python -m maniptrans stage=collect stage.output_dir=outputs/transfers/<data>_<hand>
 defaults:
-  - residual_schema
+  - transfer_schema
   - /task@env.task: residual  # the MDP: conf/task/residual.yaml
   - _self_
 

@@ -235,3 +235,69 @@ def plot_tracking_errors(
     fig.suptitle(title if title is not None else f"tracking errors: {', '.join(seqs)}", fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 0.96))
     return _save(fig, path)
+
+
+def plot_error_cdf(
+    errors: dict[str, Sequence[float]], path: str | Path, *, panel: tuple[int, int] = (400, 280)
+) -> Path:
+    """Cumulative distributions of per-sequence tracking errors, with the success thresholds as dashed lines.
+
+    Args:
+        errors: ``{"E_r": [...], "E_t": [...], "E_j": [...], "E_ft": [...]}``, one value per sequence (deg or
+            cm; NaN values are left out); keys with no values are drawn empty.
+        path: output ``.png``.
+        panel: pixels per subplot (two columns).
+
+    Returns:
+        The written path.
+    """
+    keys = [k for k in ("E_t", "E_r", "E_j", "E_ft") if k in errors]
+    fig, axes = _grid(len(keys), 2, panel)
+    for ax, key in zip(axes, keys, strict=True):
+        x = np.sort([v for v in errors[key] if v is not None and np.isfinite(v)])
+        if len(x):
+            ax.step(x, np.arange(1, len(x) + 1) / len(x), where="post", lw=1.5)
+        ax.axvline(SUCCESS_THRESHOLDS[key], ls="--", color="0.35", lw=1.0, label="success threshold")
+        ax.set_title(f"{key} ({UNITS[key]}), {len(x)} sequences", fontsize=9)
+        ax.set_xlabel(UNITS[key], fontsize=8)
+        ax.set_ylabel("share of sequences", fontsize=8)
+        ax.set_ylim(0, 1.02)
+        ax.set_xlim(left=0)
+        ax.tick_params(labelsize=7)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7, loc="lower right")
+    fig.suptitle("per-sequence tracking errors (all frames until termination)", fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    return _save(fig, path)
+
+
+def plot_success_by_category(
+    rates: dict[str, dict[str, float]], counts: dict[str, int], path: str | Path, *, size: tuple[int, int] = (640, 320)
+) -> Path:
+    """Grouped bars of success rate (%) per category and method.
+
+    Args:
+        rates: ``{method: {category: SR in %}}``.
+        counts: ``{category: sequences scored}`` (printed under each group).
+        path: output ``.png``.
+        size: figure pixels.
+
+    Returns:
+        The written path.
+    """
+    plt = _pyplot()
+    categories = list(counts)
+    fig, ax = plt.subplots(figsize=(size[0] / DPI, size[1] / DPI), dpi=DPI)
+    width = 0.8 / max(len(rates), 1)
+    for i, (method, by_cat) in enumerate(rates.items()):
+        x = np.arange(len(categories)) + (i - (len(rates) - 1) / 2) * width
+        ax.bar(x, [by_cat.get(c, 0.0) for c in categories], width, label=method)
+    ax.set_xticks(np.arange(len(categories)), [f"{c}\n({counts[c]} seq)" for c in categories], fontsize=8)
+    ax.set_ylabel("success rate (%)", fontsize=8)
+    ax.set_ylim(0, 100)
+    ax.tick_params(labelsize=7)
+    ax.grid(alpha=0.3, axis="y")
+    ax.legend(fontsize=7)
+    ax.set_title("success rate by category (Table 1 criteria)", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)

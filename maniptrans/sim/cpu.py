@@ -1,4 +1,5 @@
-"""CPU backend on ``mujoco.batch.Batch``: all cores, state shared with torch through live ``bind()`` arrays."""
+"""CPU backend on ``mujoco.batch.Batch``: the process's cores, state shared with torch through live ``bind()``
+arrays."""
 
 from __future__ import annotations
 
@@ -9,11 +10,12 @@ import mujoco.batch
 import numpy as np
 import torch
 
+from maniptrans.config import available_cores
 from maniptrans.sim.backend import BAD_STATE_WARNINGS, TIME_ORIGIN, SimBackend, ViewedState
 
 
 class CPUBackend(ViewedState, SimBackend):
-    """``num_envs`` simulations on a thread pool (``nthread=0``: all cores).
+    """``num_envs`` simulations on a thread pool (``nthread=0``: the cores this process may use).
 
     State fields (qpos, qvel, ctrl) are zero-copy torch views of the batch's rows; derived fields (xpos, xquat,
     sensordata, time) are views of the arrays the batch refreshes after every call.
@@ -21,7 +23,7 @@ class CPUBackend(ViewedState, SimBackend):
     Args:
         model: the compiled scene.
         num_envs: number of simulations.
-        nthread: worker threads (0: all CPUs).
+        nthread: worker threads (0: :func:`maniptrans.config.available_cores`, the cores this process may use).
     """
 
     FIELDS = (
@@ -41,6 +43,7 @@ class CPUBackend(ViewedState, SimBackend):
     def __init__(self, model: mujoco.MjModel, num_envs: int, nthread: int = 0):
         super().__init__(model, num_envs)
         self.device = torch.device("cpu")
+        nthread = nthread or available_cores()
         self.batch = mujoco.batch.Batch(model, num_envs, nthread=nthread, persistent=True)
         self._views = {name: self._bind(name) for name in self.FIELDS}
         self._gravity = None
