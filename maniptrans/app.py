@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import logging
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -169,7 +170,9 @@ def transfer_sequence(cfg: DictConfig, run_dir: Path, seq=None, embodiment=None)
     from maniptrans.eval.baselines import RetargetOnlyPolicy
     from maniptrans.export.report import write_report
 
+    start = time.perf_counter()
     trained = _train_residual(cfg, run_dir, seq, embodiment)
+    trained_at = time.perf_counter()
     result, seq = trained.result, trained.seq
     retarget_env = trained.make_env()  # Retarget-Only on the same sequence and task, for comparison
     methods = {
@@ -187,6 +190,12 @@ def transfer_sequence(cfg: DictConfig, run_dir: Path, seq=None, embodiment=None)
     )
     result["report"] = report
     result["objects"] = trained.objects
+    # wall time (s): loading, retargeting, building the scene and the policy; training; rollouts and outputs
+    result["phases_s"] = {
+        "setup": round(trained_at - start - result["wall_s"], 2),
+        "train": result["wall_s"],
+        "report": round(time.perf_counter() - trained_at, 2),
+    }
     print(f"\ntransfer of '{seq.name}' to {trained.embodiment.name} (deterministic rollouts):")
     print(report["table_markdown"])
     print(f"outputs in {run_dir}:")

@@ -79,7 +79,8 @@ def transfer_shard(cfg: DictConfig, run_dir: Path, embodiment) -> dict[str, Any]
         embodiment: the validated hand.
 
     Returns:
-        ``{"output_dir", "shard", "num_shards", "sequences", "outcomes": {name: outcome}, "counts"}``; an outcome
+        ``{"output_dir", "shard", "num_shards", "sequences", "outcomes": {name: outcome}, "counts", "load_s",
+        "wall_s"}`` (seconds: the data load and plan; the whole shard); an outcome
         is ``done``, ``failed``, ``skipped_done``, ``skipped_failed`` (out of attempts) or ``skipped_running``
         (another live job holds it).
 
@@ -91,6 +92,7 @@ def transfer_shard(cfg: DictConfig, run_dir: Path, embodiment) -> dict[str, Any]
     from maniptrans.data.loaders import load_data
 
     stage = cfg.stage
+    start = time.perf_counter()
     shard_names([], stage.num_shards, stage.shard)  # checks the shard index before the data load
     out = resolve_output_dir(cfg)
     out.mkdir(parents=True, exist_ok=True)
@@ -109,6 +111,7 @@ def transfer_shard(cfg: DictConfig, run_dir: Path, embodiment) -> dict[str, Any]
         f"{len(seqs)} sequences; output {out}"
     )
     outcomes: dict[str, str] = {}
+    load_s = time.perf_counter() - start
     bar = tqdm(mine, desc=f"shard {stage.shard}", unit="seq", disable=not cfg.logger.progress)
     for name in bar:
         outcomes[name] = transfer_in_folder(cfg, out / folder_name(name), seqs[name], embodiment)
@@ -122,6 +125,8 @@ def transfer_shard(cfg: DictConfig, run_dir: Path, embodiment) -> dict[str, Any]
         "sequences": mine,
         "outcomes": outcomes,
         "counts": counts,
+        "load_s": round(load_s, 2),  # loading the data set and writing the plan
+        "wall_s": round(time.perf_counter() - start, 2),
     }
 
 
@@ -216,6 +221,7 @@ def done_fields(result: dict[str, Any], folder: Path) -> dict[str, Any]:
         "retarget_only": None if baseline is None else rollout(baseline),
         "frames_trained": result["frames"],
         "train_wall_s": result["wall_s"],
+        "phases_s": result.get("phases_s"),
         "first_success": result.get("first_success"),
         "diverged_envs": result.get("diverged_envs", 0),
         "object_props": result.get("objects", []),

@@ -116,7 +116,7 @@ def test_ray_sweep_on_a_local_ray_instance_transfers_and_collects(tmp_path):
     pytest.importorskip("hydra_plugins.hydra_ray_launcher", reason="needs the ray extra (pip install -e '.[ray]')")
     out = tmp_path / "transfer"
     run_app(
-        [*sweep_args(out, tmp_path / "sweep", "ray_cluster"), "hydra.launcher.ray.init.num_cpus=2"],
+        sweep_args(out, tmp_path / "sweep", "ray_cluster"),
         cwd=tmp_path,
         timeout=1200,
     )
