@@ -322,6 +322,9 @@ class PreprocessConfig:
     press_depth: float = 0.0
     press_range: float = 0.02
     press_full: float = 0.012
+    # shift each hand in contact (same range and ramp) this far (m) towards the object's centre, rigidly, so that
+    # the wrist controller squeezes (preprocess.squeeze_hands; a departure from the paper, off by default)
+    squeeze_depth: float = 0.0
 
 
 @dataclass

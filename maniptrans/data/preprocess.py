@@ -379,11 +379,47 @@ def press_tips(
     return _replace_hands(seq, hands)
 
 
+def squeeze_hands(seq: Sequence, depth: float, reach: float = 0.02, full: float = 0.012) -> Sequence:
+    """Shift each hand that touches an object ``depth`` (m) towards it, the whole hand rigidly; velocities follow.
+
+    A hand that tracks a capture exactly only touches the object: between two flat hands a box is held by the
+    squeeze alone, which the keypoints (joint centres off the skin) do not carry. In frames where the hand's
+    nearest fingertip is closer than ``reach`` to an object, every keypoint and the wrist move by
+    ``w depth u``, ``u`` the unit vector from the hand's keypoint centroid to the nearest object's centre and
+    ``w`` rising linearly from 0 at ``reach`` to 1 at ``full`` and closer; the wrist controller's error to that
+    target is the squeeze. The fingertip-to-object distances stay the human's (they time the contact terms).
+
+    Args:
+        seq: the sequence; its ``tip_object_dist`` must be filled (:func:`tip_object_distances`).
+        depth: m; ``<= 0`` returns ``seq`` unchanged.
+        reach: m: hands whose tips are all farther than this are left alone.
+        full: m: a tip this close or closer squeezes fully (``< reach``).
+    """
+    if depth <= 0 or not seq.object_names:
+        return seq
+    if not 0 <= full < reach:
+        raise ValueError(f"press_full must be in [0, press_range): got {full} and {reach}")
+    centres = torch.stack([seq.objects[n].pos for n in seq.object_names], 1)  # (T, K, 3)
+    hands = {}
+    for side in seq.sides:
+        h = seq.hands[side]
+        w = ((reach - h.tip_object_dist.min(-1).values) / (reach - full)).clamp(0, 1)  # (T,)
+        centroid = h.joints.mean(1)  # (T, 3)
+        to_centres = centres - centroid[:, None]  # (T, K, 3)
+        nearest = to_centres.norm(dim=-1).argmin(-1)  # (T,)
+        u = torch.nn.functional.normalize(to_centres[torch.arange(len(w)), nearest], dim=-1)
+        shift = (w * depth)[:, None] * u  # (T, 3)
+        new = make_hand(h.joints + shift[:, None], h.wrist_quat, seq.fps, side, wrist_pos=h.wrist_pos + shift)
+        new.tip_object_dist = h.tip_object_dist
+        hands[side] = new
+    return _replace_hands(seq, hands)
+
+
 def preprocess(seqs: list[Sequence], cfg, meshes_for=None) -> list[Sequence]:
     """Apply the configured chain (see :class:`maniptrans.config.PreprocessConfig`) to loaded sequences.
 
     Order: resample, wrist shift, crop, length filter, mirror (adds the mirrored copies), keypoint noise,
-    fingertip-object distances, fingertip press (``press_depth`` > 0).
+    fingertip-object distances, fingertip press (``press_depth`` > 0), whole-hand squeeze (``squeeze_depth`` > 0).
 
     Args:
         seqs: sequences at their native rate.
@@ -417,10 +453,11 @@ def preprocess(seqs: list[Sequence], cfg, meshes_for=None) -> list[Sequence]:
         variants = [seq, mirror(seq)] if cfg.mirror else [seq]
         for v in variants:
             v = add_keypoint_noise(v, cfg.keypoint_noise, gen)
-            if (cfg.tip_distances or cfg.press_depth > 0) and v.object_names:
+            if (cfg.tip_distances or cfg.press_depth > 0 or cfg.squeeze_depth > 0) and v.object_names:
                 meshes = meshes_for(v)
                 v = tip_object_distances(v, meshes)
                 v = press_tips(v, meshes, cfg.press_depth, cfg.press_range, cfg.press_full)
+                v = squeeze_hands(v, cfg.squeeze_depth, cfg.press_range, cfg.press_full)
             out.append(v)
     return out
 

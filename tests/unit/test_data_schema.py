@@ -229,3 +229,36 @@ def test_press_tips_moves_near_tips_into_the_surface_and_leaves_far_ones():
     assert moved[:, [k for k in range(21) if k not in TIPS]].abs().max() == 0  # only tips move
     assert moved[:, TIPS, 1:].abs().max() < 1e-6  # along the face normal (world x)
     assert press_tips(seq, meshes, depth=0.0) is seq
+
+
+def test_squeeze_hands_shifts_a_touching_hand_rigidly_towards_the_object():
+    """A box at the origin; the hand's nearest tip 8 mm off its +x face in the first two frames (fully in range),
+    16 mm off in the third (half way) and 5 cm off in the last (out of range): a 1 cm squeeze."""
+    from maniptrans.config import TIPS
+    from maniptrans.data.objects import object_mesh
+    from maniptrans.data.preprocess import squeeze_hands, tip_object_distances
+
+    T, fps = 4, 60.0
+    joints = torch.zeros(T, 21, 3)
+    joints[..., 0] = 0.08  # the hand beside the +x face, 5 cm out
+    gaps = torch.tensor([0.008, 0.008, 0.016, 0.05])
+    joints[:, TIPS[1], 0] = 0.03 + gaps  # the index tip sets the hand's distance
+    hand = make_hand(joints, torch.tensor([[1.0, 0, 0, 0]]).expand(T, 4), fps, "right")
+    box = make_object(
+        torch.zeros(T, 3),
+        torch.tensor([[1.0, 0, 0, 0]]).expand(T, 4),
+        fps,
+        mesh_path="primitive:box:0.06,0.06,0.06",
+        name="box",
+    )
+    seq = tip_object_distances(
+        make_sequence({"right": hand}, {"box": box}, name="squeeze", fps=fps), {"box": object_mesh(box.mesh_path)}
+    )
+    out = squeeze_hands(seq, depth=0.01, reach=0.02, full=0.012)
+    moved = out.hands["right"].joints - seq.hands["right"].joints  # (T, 21, 3)
+    assert torch.allclose(moved[..., 0], torch.tensor([-0.01, -0.01, -0.005, 0.0])[:, None].expand(T, 21), atol=1e-6)
+    assert moved[..., 1:].abs().max() < 1e-6  # rigid, towards the centre (world -x)
+    wrist_moved = out.hands["right"].wrist_pos - seq.hands["right"].wrist_pos
+    assert torch.allclose(wrist_moved, moved[:, 0], atol=1e-6)
+    assert torch.equal(out.hands["right"].tip_object_dist, seq.hands["right"].tip_object_dist)  # the human's timing
+    assert squeeze_hands(seq, depth=0.0) is seq
