@@ -1,16 +1,18 @@
 """Dataset transfer throughput on this machine: sequences per hour with joblib running one single-thread job per
 core, against one job using every core, side by side on the same sequences, and the fixed costs.
 
-Both layouts transfer the same ``--sequences`` synthetic clips (``data=synthetic``) with the same budget through
-the real entry point (``python -m maniptrans stage=transfer ...``), each into a fresh output tree:
+Both layouts transfer the same ``--sequences`` synthetic clips, written once as ``.npz`` files (``data=npz``, so
+that each job loads files as it would a real data set), with the same budget through the real entry point
+(``python -m maniptrans stage=transfer ...``), each into a fresh output tree:
 
 - ``joblib``: ``-m stage.num_shards=<cores> 'stage.shard=range(<cores>)' hydra/launcher=local`` (each job one thread);
 - ``one job``: ``stage.output_dir=... sim.threads=<cores>`` (one process, every core).
 
 Fixed costs, from the wall time measured here and the status records:
 
-- per job (Python and library imports, Hydra, loading the data set, the plan): the layout's wall time minus the
-  busiest shard's summed sequence times;
+- per job (Python and library imports, Hydra, the launcher, loading the data set, the plan): the layout's wall
+  time minus the busiest shard's summed sequence times; of which loading the data set and writing the plan
+  (``result.json`` ``load_s`` of each job);
 - per sequence (retargeting, scene and policy build, normaliser warm-up, before the first PPO batch): the records'
   ``phases_s.setup``, as a share of the sequence's wall time.
 
@@ -36,9 +38,8 @@ ROOT = Path(__file__).resolve().parents[1]
 def run_layout(name: str, extra: list[str], out: Path, args) -> dict:
     common = [
         f"embodiment={args.embodiment}",
-        "data=synthetic",
-        f"data.num_sequences={args.sequences}",
-        f"data.seconds={args.seconds}",
+        "data=npz",
+        f"data.path={out.parent / 'clips'}",
         f"stage.total_frames={args.frames}",
         f"stage.env.num_envs={args.envs}",
         "stage.early_stop=false",
@@ -62,6 +63,7 @@ def run_layout(name: str, extra: list[str], out: Path, args) -> dict:
     for r in records:
         by_shard[r["shard"]] = by_shard.get(r["shard"], 0.0) + r["wall_s"]
     per_job_fixed = wall - max(by_shard.values())
+    loads = [json.loads(p.read_text())["load_s"] for p in out.parent.glob(f"{out.name}_jobs/**/result.json")]
     setup_share = statistics.mean(r["phases_s"]["setup"] / r["wall_s"] for r in records)
     return {
         "layout": name,
@@ -69,6 +71,7 @@ def run_layout(name: str, extra: list[str], out: Path, args) -> dict:
         "sequences_per_hour": 3600 * len(records) / wall,
         "per_job_fixed_s": per_job_fixed,
         "per_job_fixed_share": per_job_fixed / wall,
+        "load_s": statistics.mean(loads) if loads else float("nan"),
         "median_sequence_s": statistics.median(r["wall_s"] for r in records),
         "setup_s": statistics.median(r["phases_s"]["setup"] for r in records),
         "setup_share": setup_share,
@@ -88,6 +91,16 @@ def main() -> None:
     ap.add_argument("--cores", type=int, default=len(os.sched_getaffinity(0)))
     args = ap.parse_args()
     work = Path(tempfile.mkdtemp(prefix="dataset_throughput_"))
+    sys.path.insert(0, str(ROOT))
+    from omegaconf import OmegaConf
+
+    from maniptrans.config import SyntheticDataConfig
+    from maniptrans.data.npz import save_sequence
+    from maniptrans.data.synthetic import generate
+
+    data = OmegaConf.structured(SyntheticDataConfig(num_sequences=args.sequences, seconds=args.seconds))
+    for seq in generate(data):
+        save_sequence(seq, work / "clips" / f"{seq.name}.npz")
     try:
         rows = [
             run_layout(
@@ -105,7 +118,7 @@ def main() -> None:
             ),
             run_layout(
                 f"one job x {args.cores} threads",
-                [f"sim.threads={args.cores}", f"hydra.run.dir={work / 'run'}"],
+                [f"sim.threads={args.cores}", f"hydra.run.dir={work / 'one_job_jobs'}"],
                 work / "one_job",
                 args,
             ),
@@ -117,14 +130,15 @@ def main() -> None:
         f"{args.frames} frames x {args.envs} envs each, {args.cores} cores, measured side by side in one run\n"
     )
     print(
-        "| layout | wall (s) | sequences/hour | per-job fixed cost (s, share of wall) | median sequence (s) | "
-        "per-sequence setup (s, share) | fixed share of a sequence |"
+        "| layout | wall (s) | sequences/hour | per-job fixed cost (s, share of wall) | of which data load (s) | "
+        "median sequence (s) | per-sequence setup (s, share) | fixed share of a sequence |"
     )
-    print("|---|---:|---:|---:|---:|---:|---:|")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|")
     for r in rows:
         print(
             f"| {r['layout']} | {r['wall_s']:.0f} | {r['sequences_per_hour']:.1f} | {r['per_job_fixed_s']:.1f} "
-            f"({100 * r['per_job_fixed_share']:.1f}%) | {r['median_sequence_s']:.1f} | {r['setup_s']:.1f} "
+            f"({100 * r['per_job_fixed_share']:.1f}%) | {r['load_s']:.1f} | {r['median_sequence_s']:.1f} | "
+            f"{r['setup_s']:.1f} "
             f"({100 * r['setup_share']:.1f}%) | {100 * r['fixed_share_of_sequence']:.1f}% |"
         )
     print(

@@ -277,7 +277,8 @@ def collect(output_dir: str | Path, plots: bool = True) -> dict[str, Any]:
     rows = sequence_rows(out, plan)
     prog = progress(rows)
     dataset = merge_dataset(out, rows)
-    files = {"leaderboard": str(write_text_atomic(out / LEADERBOARD, to_csv(rows, LEADERBOARD_COLUMNS)))}
+    table = [{k: round(v, 4) if isinstance(v, float) else v for k, v in r.items()} for r in rows]
+    files = {"leaderboard": str(write_text_atomic(out / LEADERBOARD, to_csv(table, LEADERBOARD_COLUMNS)))}
     files["summary"] = str(write_text_atomic(out / SUMMARY, summary_markdown(out, plan, rows, prog, dataset)))
     done = [r for r in rows if r["state"] == State.done]
     if plots and done:

@@ -130,17 +130,25 @@ def transfer_shard(cfg: DictConfig, run_dir: Path, embodiment) -> dict[str, Any]
     }
 
 
+def _read(folder: Path) -> dict | None:
+    try:
+        return read_status(folder)
+    except ValueError as e:  # not written by us (the writes are atomic): redo the sequence
+        log.warning("%s; the sequence is transferred again", e)
+        return None
+
+
 def transfer_in_folder(cfg: DictConfig, folder: Path, seq, embodiment) -> str:
     """Transfer one sequence into ``folder`` under its lock and status record; returns the outcome (see
     :func:`transfer_shard`)."""
-    record = read_status(folder)
+    record = _read(folder)
     if _finished(record, cfg.stage.max_attempts):
         return f"skipped_{record['state']}"
     with claim(folder) as got:
         if not got:
             log.info("%s: another live job is transferring it; skipped", seq.name)
             return "skipped_running"
-        record = read_status(folder)  # again under the lock: a job that held it may have just finished
+        record = _read(folder)  # again under the lock: a job that held it may have just finished
         if _finished(record, cfg.stage.max_attempts):
             return f"skipped_{record['state']}"
         return _transfer(cfg, folder, seq, embodiment, attempts=(record or {}).get("attempts", 0) + 1)

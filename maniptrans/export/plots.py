@@ -256,7 +256,8 @@ def plot_error_cdf(
     for ax, key in zip(axes, keys, strict=True):
         x = np.sort([v for v in errors[key] if v is not None and np.isfinite(v)])
         if len(x):
-            ax.step(x, np.arange(1, len(x) + 1) / len(x), where="post", lw=1.5)
+            share = np.arange(1, len(x) + 1) / len(x)
+            ax.step(np.r_[x[0], x], np.r_[0.0, share], where="post", lw=1.5)
         ax.axvline(SUCCESS_THRESHOLDS[key], ls="--", color="0.35", lw=1.0, label="success threshold")
         ax.set_title(f"{key} ({UNITS[key]}), {len(x)} sequences", fontsize=9)
         ax.set_xlabel(UNITS[key], fontsize=8)
@@ -291,7 +292,9 @@ def plot_success_by_category(
     width = 0.8 / max(len(rates), 1)
     for i, (method, by_cat) in enumerate(rates.items()):
         x = np.arange(len(categories)) + (i - (len(rates) - 1) / 2) * width
-        ax.bar(x, [by_cat.get(c, 0.0) for c in categories], width, label=method)
+        values = [by_cat.get(c, 0.0) for c in categories]
+        bars = ax.bar(x, values, width, label=method)
+        ax.bar_label(bars, labels=[f"{v:.0f}%" for v in values], fontsize=7, padding=2)
     ax.set_xticks(np.arange(len(categories)), [f"{c}\n({counts[c]} seq)" for c in categories], fontsize=8)
     ax.set_ylabel("success rate (%)", fontsize=8)
     ax.set_ylim(0, 100)
