@@ -111,7 +111,7 @@ def main() -> None:
                     f"stage.shard=range({args.cores})",
                     "hydra/launcher=local",
                     f"hydra.launcher.n_jobs={args.cores}",
-                    f"hydra.sweep.dir={work / 'sweep'}",
+                    f"hydra.sweep.dir={work / 'joblib_jobs'}",
                 ],
                 work / "joblib",
                 args,
