@@ -531,7 +531,9 @@ class TrainStageConfig(StageConfig):
     checkpoint_dir: str = "checkpoints"  # relative to the run directory, or absolute
     env: EnvConfig = field(default_factory=EnvConfig)
     eval_initial: bool = True  # also evaluate the initial policy (result.json: eval_initial)
-    early_stop: bool = True  # stop when the reward flattens (algo.early_stop_slope); the imitator stage: off
+    # stop when the reward flattens (algo.early_stop_slope) and no periodic evaluation improved for as long (64
+    # iterations); the imitator stage: off
+    early_stop: bool = True
     eval_every: int | None = None  # iterations between deterministic evaluations (None: only initial and final)
     stop_on_success: bool = False  # end training at the first periodic evaluation where every rollout succeeds
     # the run's policy (result.json "checkpoint", what stage=transfer scores and exports) is the best one a periodic

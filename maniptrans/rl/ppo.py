@@ -37,6 +37,10 @@ def bounds_loss(loc: torch.Tensor, bound: float = 1.0) -> torch.Tensor:
     return ((loc - bound).clamp(min=0) ** 2 + (loc + bound).clamp(max=0) ** 2).sum(-1).mean()
 
 
+#: iterations over which the early stop measures the reward's slope (all must be flat)
+SLOPE_WINDOWS = (8, 32, 64)
+
+
 def reward_slope(history: list[float], window: int) -> float:
     """Least-squares slope of the last ``window`` entries (per iteration)."""
     y = torch.tensor(history[-window:], dtype=torch.float64)
@@ -198,9 +202,25 @@ class PPO:
         ``early_stop_slope`` (needs 64 iterations of history)."""
         h = self.state.reward_history
         h.append(mean_reward)
-        if self.cfg.early_stop_slope is None or len(h) < 64:
+        if self.cfg.early_stop_slope is None or len(h) < max(SLOPE_WINDOWS):
             return False
-        return all(reward_slope(h, w) <= self.cfg.early_stop_slope for w in (8, 32, 64))
+        return all(reward_slope(h, w) <= self.cfg.early_stop_slope for w in SLOPE_WINDOWS)
+
+
+def stop_early(reward_flat: bool, iteration: int, last_improvement: int | None) -> bool:
+    """Whether training stops early: the reward has flattened (:meth:`PPO.should_stop`) and no periodic
+    evaluation improved on the best one (``evaluation_rank``) within the longest slope window.
+
+    A flat training reward alone is not enough: on the bimanual suite clip ``bimanual_box_5s`` the reward flattens
+    at 262k frames while the evaluations still survive more frames, and the run succeeds at 553k.
+
+    Args:
+        reward_flat: the reward's slope test says flat.
+        iteration: the current iteration.
+        last_improvement: the iteration of the last improving evaluation; None without evaluations.
+    """
+    recent = last_improvement is not None and iteration - last_improvement < max(SLOPE_WINDOWS)
+    return reward_flat and not recent
 
 
 class Timer:

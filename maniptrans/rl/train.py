@@ -35,7 +35,7 @@ from maniptrans.rl.networks import (
     obs_keys,
 )
 from maniptrans.rl.normalization import RunningNorm
-from maniptrans.rl.ppo import PPO, Timer
+from maniptrans.rl.ppo import PPO, Timer, stop_early
 from maniptrans.rl.residual import FrozenImitator, GroupBase, ImitatorBase, ResidualPolicyNet, ZeroBase
 
 log = logging.getLogger(__name__)
@@ -344,6 +344,7 @@ def train(run: TrainingRun) -> dict[str, Any]:
         eval_env_factory = lambda: eval_env  # noqa: E731
     eval_every = stage_cfg.get("eval_every")
     best = None  # (checkpoint, evaluation, iteration, frames) of the best periodic evaluation
+    best_rank, improved_at = None, None  # the best periodic evaluation's rank and its iteration (early stop)
     first_success = None
     initial_eval = None
     if ppo.state.frames == 0:
@@ -451,6 +452,8 @@ def train(run: TrainingRun) -> dict[str, Any]:
             ev = evaluate(eval_env_factory, policy.actor)
             for k, v in ev.items():
                 writer.add_scalar(f"eval/{k}", v, ppo.state.frames)
+            if best_rank is None or evaluation_rank(ev) > best_rank:
+                best_rank, improved_at = evaluation_rank(ev), it
             if stage_cfg.get("keep_best", True) and (best is None or evaluation_rank(ev) > evaluation_rank(best[1])):
                 best = (save_checkpoint(ckpt_dir / BEST_CHECKPOINT, payload()), ev, it, ppo.state.frames)
             if first_success is None and ev["success_rate"] >= 1.0:
@@ -466,7 +469,7 @@ def train(run: TrainingRun) -> dict[str, Any]:
                     break
         if it % stage_cfg.checkpoint_every == 0:
             save_checkpoint(ckpt_dir / f"ckpt_{it:06d}.pt", payload())
-        if ppo.should_stop(mean_reward) and stage_cfg.get("early_stop", True):
+        if stop_early(ppo.should_stop(mean_reward), it, improved_at) and stage_cfg.get("early_stop", True):
             stopped_early = True
             break
     bar.close()

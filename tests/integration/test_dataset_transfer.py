@@ -19,7 +19,7 @@ from maniptrans.export.dexmanipnet import list_sequences, read_rollouts
 from tests.integration.test_cli import run_app
 
 SEQUENCES = 6
-#: 3 shards over 6 one-second synthetic clips; 40 tiny iterations each, a checkpoint after every one
+#: 3 shards over 6 one-second synthetic clips, tiny iterations, a checkpoint after every one
 SWEEP = [
     "-m",
     "embodiment=mano",  # the fastest hand
@@ -28,7 +28,6 @@ SWEEP = [
     "data.seconds=1.0",
     "stage.num_shards=3",
     "stage.shard=range(3)",
-    "stage.total_frames=10240",
     "stage.env.num_envs=16",
     "algo.horizon=16",
     "algo.minibatch_size=128",
@@ -41,8 +40,18 @@ SWEEP = [
 ]
 
 
-def sweep_args(out: Path, sweep_dir: Path, launcher: str) -> list[str]:
-    return [*SWEEP, f"stage.output_dir={out}", f"hydra/launcher={launcher}", f"hydra.sweep.dir={sweep_dir}"]
+KILLED_RUN_FRAMES = 24 * 256  # 24 iterations: long enough to be killed mid-training
+FRAMES = 8 * 256
+
+
+def sweep_args(out: Path, sweep_dir: Path, launcher: str, frames: int = FRAMES) -> list[str]:
+    return [
+        *SWEEP,
+        f"stage.total_frames={frames}",
+        f"stage.output_dir={out}",
+        f"hydra/launcher={launcher}",
+        f"hydra.sweep.dir={sweep_dir}",
+    ]
 
 
 def records(out: Path) -> dict[str, dict]:
@@ -70,7 +79,7 @@ def collect_and_check(out: Path, cwd: Path) -> list[dict]:
 def test_joblib_sweep_killed_midway_resumes_and_collects(tmp_path):
     out = tmp_path / "transfer"
     env = {**os.environ, "HYDRA_FULL_ERROR": "1"}
-    cmd = [sys.executable, "-m", "maniptrans", *sweep_args(out, tmp_path / "sweep1", "local")]
+    cmd = [sys.executable, "-m", "maniptrans", *sweep_args(out, tmp_path / "sweep1", "local", KILLED_RUN_FRAMES)]
     first = subprocess.Popen(cmd, cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
     victim, deadline = None, time.monotonic() + 900  # a hang guard
     while victim is None:
@@ -87,14 +96,14 @@ def test_joblib_sweep_killed_midway_resumes_and_collects(tmp_path):
     assert before[victim]["state"] == "running" and not is_locked(out / victim)  # interrupted: nobody holds it
     done_before = {n: r["finished"] for n, r in before.items() if r["state"] == "done"}
 
-    proc = run_app(sweep_args(out, tmp_path / "sweep2", "local"), cwd=tmp_path, timeout=900)
+    proc = run_app(sweep_args(out, tmp_path / "sweep2", "local", KILLED_RUN_FRAMES), cwd=tmp_path, timeout=900)
     after = records(out)
     assert len(after) == SEQUENCES and {r["state"] for r in after.values()} == {"done"}, proc.stdout[-3000:]
     for name, finished in done_before.items():  # nothing that was done is redone
         assert after[name]["finished"] == finished and after[name]["attempts"] == 1, name
     killed = after[victim]
     assert killed["attempts"] == 2 and killed["resumed_from_frames"] > 0  # resumed from its checkpoint
-    assert killed["frames_trained"] == 10240
+    assert killed["frames_trained"] == KILLED_RUN_FRAMES
     assert len({r["shard"] for r in after.values()}) == 3
 
     rows = collect_and_check(out, tmp_path)

@@ -4,7 +4,7 @@ import math
 
 import torch
 
-from maniptrans.rl.ppo import bounds_loss, gaussian_kl, reward_slope
+from maniptrans.rl.ppo import bounds_loss, gaussian_kl, reward_slope, stop_early
 
 
 def test_gaussian_kl_is_the_closed_form_summed_over_dimensions():
@@ -22,3 +22,11 @@ def test_bounds_loss_counts_only_the_excess():
 
 def test_reward_slope_of_a_line():
     assert math.isclose(reward_slope([0.0, 1.0, 2.0, 3.0, 4.0], 4), 1.0, rel_tol=1e-9)
+
+
+def test_a_flat_reward_stops_training_only_once_the_evaluations_stop_improving():
+    assert stop_early(True, 100, None)  # no periodic evaluations: the reward decides
+    assert not stop_early(False, 100, None)
+    assert not stop_early(True, 100, 40)  # an evaluation improved 60 iterations ago: go on
+    assert stop_early(True, 104, 40)  # 64 iterations without improvement
+    assert not stop_early(False, 104, 40)
