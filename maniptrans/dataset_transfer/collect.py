@@ -106,15 +106,19 @@ def progress(rows: list[dict[str, Any]], now: float | None = None) -> dict[str, 
 
 
 def progress_line(p: dict[str, Any]) -> str:
-    """``done 3 · failed 0 · running 2 · interrupted 0 · pending 1 of 6 · 40.0 seq/h · ETA 0:04:30``."""
+    """``done 3 · failed 0 · running 2 · interrupted 0 · pending 1 of 6 · 40.0 seq/h · ETA 0:04:30``, and a hint
+    when interrupted sequences are left with no job running."""
     rate = p["sequences_per_hour"]
     eta = "-" if p["eta_s"] is None else time.strftime("%H:%M:%S", time.gmtime(p["eta_s"]))
     if p["eta_s"] is not None and p["eta_s"] >= 86400:
         eta = f"{p['eta_s'] / 86400:.1f} days"
-    return (
+    line = (
         " · ".join(f"{s} {p[s]}" for s in ("done", "failed", "running", "interrupted", "pending"))
         + f" of {p['total']} · {'-' if rate is None else f'{rate:.1f}'} seq/h · ETA {eta if p['left'] else '0'}"
     )
+    if p["interrupted"] and not p["running"]:
+        line += " (nothing runs the interrupted sequences: rerun the sweep to resume them)"
+    return line
 
 
 def _link_or_copy(src: Path, dst: Path) -> None:
@@ -295,7 +299,8 @@ def collect(output_dir: str | Path, plots: bool = True) -> dict[str, Any]:
 
 def watch(output_dir: str | Path, every_s: float, stream=print) -> dict[str, Any]:
     """:func:`collect` every ``every_s`` seconds, printing the progress line, until nothing is left to run
-    (no sequence running, interrupted or pending); Ctrl-C stops it earlier. Returns the last collection."""
+    (no sequence running, interrupted or pending); Ctrl-C stops it earlier (pending shards may wait in a queue, so
+    it does not give up on its own). Returns the last collection."""
     while True:
         result = collect(output_dir)
         stream(progress_line(result["progress"]))

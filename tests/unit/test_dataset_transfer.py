@@ -106,6 +106,9 @@ def test_progress_counts_states_and_estimates_the_time_left(tmp_path):
     assert p["sequences_per_hour"] == pytest.approx(2 / (190 / 3600))  # two finished in the 190 s span
     assert p["eta_s"] == pytest.approx(95.0)  # one left at that rate
     assert "done 2 · failed 1 · running 0 · interrupted 0 · pending 1 of 4" in progress_line(p)
+    assert "rerun" not in progress_line(p)
+    stranded = progress([*rows, {"state": "interrupted"}])
+    assert stranded["left"] == 2 and "rerun the sweep to resume them" in progress_line(stranded)
 
 
 def test_collect_merges_the_done_exports_once_and_summarises(tmp_path):
