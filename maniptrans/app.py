@@ -160,7 +160,7 @@ def transfer_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     from maniptrans.dataset_transfer.runner import dataset_mode, transfer_shard
 
     if dataset_mode(cfg.stage):
-        return transfer_shard(cfg, run_dir, load_embodiment_from_cfg(cfg))
+        return transfer_shard(cfg, run_dir, load_embodiment_from_cfg(cfg), transfer_sequence)
     return transfer_sequence(cfg, run_dir)
 
 
@@ -304,8 +304,9 @@ def collect_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     """Merge a dataset transfer (``stage.output_dir``) into one DexManipNet dataset, ``leaderboard.csv``,
     ``summary.md`` and plots, and print its progress; ``stage.watch`` refreshes until nothing is left to run."""
     from maniptrans.dataset_transfer.collect import collect, progress_line, watch
+    from maniptrans.dataset_transfer.runner import resolve_output_dir
 
-    out = Path(str(cfg.stage.output_dir)).expanduser().resolve()
+    out = resolve_output_dir(cfg.stage.output_dir, "")
     result = watch(out, cfg.stage.watch) if cfg.stage.watch else collect(out)
     if not cfg.stage.watch:
         print(progress_line(result["progress"]))

@@ -78,13 +78,12 @@ def sequence_rows(output_dir: Path, plan: dict[str, Any]) -> list[dict[str, Any]
     return rows
 
 
-def progress(rows: list[dict[str, Any]], now: float | None = None) -> dict[str, Any]:
+def progress(rows: list[dict[str, Any]]) -> dict[str, Any]:
     """Counts per state, the measured rate and the ETA of what is left.
 
     The rate is the finished (done or failed) sequences over the wall time from the first start to the last
     finish, so parallel jobs count; the ETA divides the sequences left (running, interrupted, pending) by it.
     """
-    now = time.time() if now is None else now
     counts = Counter(r["state"] for r in rows)
     finished = [r for r in rows if r["state"] in (State.done, State.failed) and r.get("finished")]
     starts = [r["started"] for r in rows if r.get("started")]
@@ -101,7 +100,6 @@ def progress(rows: list[dict[str, Any]], now: float | None = None) -> dict[str, 
         "sequences_per_hour": rate,
         "eta_s": None if rate is None else 3600 * left / rate,
         "core_hours_per_sequence": statistics.mean(walls) / 3600 if walls else None,
-        "time": now,
     }
 
 

@@ -13,6 +13,7 @@ import logging
 import time
 import traceback
 from collections import Counter
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -22,6 +23,8 @@ from maniptrans.dataset_transfer.shards import check_folder_names, folder_name, 
 from maniptrans.dataset_transfer.status import State, claim, job_identity, read_status, write_status
 
 log = logging.getLogger(__name__)
+#: one sequence's transfer: (config, folder, sequence, hand) -> training result with ``report``
+Transfer = Callable[[DictConfig, Path, Any, Any], dict[str, Any]]
 #: keys a sequence's rerun may change and still resume its checkpoints (the budget, the sweep, the job's threads)
 RERUN_CHANGES = (
     "stage.total_frames",
@@ -40,20 +43,23 @@ def dataset_mode(stage_cfg) -> bool:
     return stage_cfg.get("output_dir") is not None or stage_cfg.get("num_shards", 1) > 1
 
 
-def resolve_output_dir(cfg: DictConfig) -> Path:
-    """``stage.output_dir`` as an absolute path (relative: to the directory the sweep was launched from, which
-    every job of it shares); null: ``outputs/transfers/<data.name>_<embodiment.name>``."""
-    from maniptrans.config import output_root
-
-    launch_dir = Path.cwd()
+def launch_dir() -> Path:
+    """The directory the run or sweep was launched from, which every job of it shares (a launcher's worker may
+    run elsewhere)."""
     from hydra.core.hydra_config import HydraConfig
 
-    if HydraConfig.initialized():
-        launch_dir = Path(HydraConfig.get().runtime.cwd)
-    if cfg.stage.output_dir is None:
-        return output_root(launch_dir) / "transfers" / f"{cfg.data.name}_{cfg.embodiment.name}"
-    path = Path(str(cfg.stage.output_dir)).expanduser()
-    return (path if path.is_absolute() else launch_dir / path).resolve()
+    return Path(HydraConfig.get().runtime.cwd) if HydraConfig.initialized() else Path.cwd()
+
+
+def resolve_output_dir(output_dir: str | None, default_name: str) -> Path:
+    """``stage.output_dir`` as an absolute path (relative: to :func:`launch_dir`); null:
+    ``outputs/transfers/<default_name>``."""
+    from maniptrans.config import output_root
+
+    if output_dir is None:
+        return output_root(launch_dir()) / "transfers" / default_name
+    path = Path(str(output_dir)).expanduser()
+    return (path if path.is_absolute() else launch_dir() / path).resolve()
 
 
 def plan_entry(seq) -> dict[str, Any]:
@@ -70,13 +76,15 @@ def plan_entry(seq) -> dict[str, Any]:
     }
 
 
-def transfer_shard(cfg: DictConfig, run_dir: Path, embodiment) -> dict[str, Any]:
+def transfer_shard(cfg: DictConfig, run_dir: Path, embodiment, transfer: Transfer) -> dict[str, Any]:
     """Transfer the sequences of shard ``stage.shard`` (see the module docstring).
 
     Args:
         cfg: the app config (``stage`` a :class:`~maniptrans.config.TransferStageConfig`).
         run_dir: this job's own run folder (Hydra's; it keeps the job's log and ``result.json``).
         embodiment: the validated hand.
+        transfer: the one-sequence transfer (``maniptrans.app.transfer_sequence``), called with the sequence's
+            config, folder, sequence and hand; it returns the training result with its ``report``.
 
     Returns:
         ``{"output_dir", "shard", "num_shards", "sequences", "outcomes": {name: outcome}, "counts", "load_s",
@@ -94,7 +102,7 @@ def transfer_shard(cfg: DictConfig, run_dir: Path, embodiment) -> dict[str, Any]
     stage = cfg.stage
     start = time.perf_counter()
     shard_names([], stage.num_shards, stage.shard)  # checks the shard index before the data load
-    out = resolve_output_dir(cfg)
+    out = resolve_output_dir(stage.output_dir, f"{cfg.data.name}_{cfg.embodiment.name}")
     out.mkdir(parents=True, exist_ok=True)
     seqs = {s.name: s for s in load_data(cfg.data) if s.object_names}
     if not seqs:
@@ -114,7 +122,7 @@ def transfer_shard(cfg: DictConfig, run_dir: Path, embodiment) -> dict[str, Any]
     load_s = time.perf_counter() - start
     bar = tqdm(mine, desc=f"shard {stage.shard}", unit="seq", disable=not cfg.logger.progress)
     for name in bar:
-        outcomes[name] = transfer_in_folder(cfg, out / folder_name(name), seqs[name], embodiment)
+        outcomes[name] = transfer_in_folder(cfg, out / folder_name(name), seqs[name], embodiment, transfer)
         bar.set_postfix(Counter(outcomes.values()))
     counts = dict(Counter(outcomes.values()))
     print(f"shard {stage.shard}/{stage.num_shards}: {counts}")
@@ -138,7 +146,7 @@ def _read(folder: Path) -> dict | None:
         return None
 
 
-def transfer_in_folder(cfg: DictConfig, folder: Path, seq, embodiment) -> str:
+def transfer_in_folder(cfg: DictConfig, folder: Path, seq, embodiment, transfer: Transfer) -> str:
     """Transfer one sequence into ``folder`` under its lock and status record; returns the outcome (see
     :func:`transfer_shard`)."""
     record = _read(folder)
@@ -151,7 +159,8 @@ def transfer_in_folder(cfg: DictConfig, folder: Path, seq, embodiment) -> str:
         record = _read(folder)  # again under the lock: a job that held it may have just finished
         if _finished(record, cfg.stage.max_attempts):
             return f"skipped_{record['state']}"
-        return _transfer(cfg, folder, seq, embodiment, attempts=(record or {}).get("attempts", 0) + 1)
+        attempts = (record or {}).get("attempts", 0) + 1
+        return _transfer(cfg, folder, seq, embodiment, transfer, attempts)
 
 
 def _finished(record: dict | None, max_attempts: int) -> bool:
@@ -162,8 +171,7 @@ def _finished(record: dict | None, max_attempts: int) -> bool:
     )
 
 
-def _transfer(cfg: DictConfig, folder: Path, seq, embodiment, attempts: int) -> str:
-    from maniptrans.app import transfer_sequence
+def _transfer(cfg: DictConfig, folder: Path, seq, embodiment, transfer: Transfer, attempts: int) -> str:
     from maniptrans.config import available_cores
     from maniptrans.resume import check_resume_config
     from maniptrans.rl.checkpoint import readable_checkpoint
@@ -193,7 +201,7 @@ def _transfer(cfg: DictConfig, folder: Path, seq, embodiment, attempts: int) -> 
             base["resumed_from_frames"] = int(found[1]["ppo_state"]["frames"])
             log.info("%s: resuming from %s (%d frames)", seq.name, found[0], base["resumed_from_frames"])
         OmegaConf.save(seq_cfg, folder / "resolved_config.yaml", resolve=True)
-        result = transfer_sequence(seq_cfg, folder, seq, embodiment)
+        result = transfer(seq_cfg, folder, seq, embodiment)
     except Exception as e:  # the sequence fails, the shard goes on
         (folder / "error.log").write_text(traceback.format_exc())
         log.error("%s: failed (%s: %s); see %s", seq.name, type(e).__name__, e, folder / "error.log")

@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import re
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
+from maniptrans.export.dexmanipnet import safe_id
 from maniptrans.export.manifest import atomic_write_json, read_json
 
 PLAN_FILE = "plan.json"
@@ -30,8 +30,8 @@ def shard_names(names: Iterable[str], num_shards: int, shard: int) -> list[str]:
 
 
 def folder_name(sequence: str) -> str:
-    """A sequence's folder in the output tree: its name with characters outside ``[A-Za-z0-9._+-]`` as ``-``."""
-    return re.sub(r"[^A-Za-z0-9._+-]", "-", sequence) or "-"
+    """A sequence's folder in the output tree: its name made safe as the exporter's folders are."""
+    return safe_id(sequence) or "-"
 
 
 def check_folder_names(names: Iterable[str]) -> None:

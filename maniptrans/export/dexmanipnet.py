@@ -97,6 +97,11 @@ def sequence_tag(sides: Iterable[str]) -> str:
     return BIMANUAL_TAG if len(sides) == 2 else SIDE_TAGS[sides[0]]
 
 
+def safe_id(sequence_id: str) -> str:
+    """``sequence_id`` with characters outside ``[A-Za-z0-9._+-]`` as ``-`` (a folder name on any file system)."""
+    return re.sub(r"[^A-Za-z0-9._+-]", "-", sequence_id)
+
+
 def sequence_dir_name(sequence_id: str, sides: Iterable[str]) -> str:
     """The sequence folder name ``<id>_<tag>``; characters outside ``[A-Za-z0-9._+-]`` in the id become ``-``.
 
@@ -104,8 +109,7 @@ def sequence_dir_name(sequence_id: str, sides: Iterable[str]) -> str:
     """
     if not sequence_id:
         raise ValueError("sequence id must not be empty")
-    safe = re.sub(r"[^A-Za-z0-9._+-]", "-", sequence_id)
-    return f"{safe}_{sequence_tag(sides)}"
+    return f"{safe_id(sequence_id)}_{sequence_tag(sides)}"
 
 
 def interaction_mode(num_hands: int, num_objects: int) -> str:
