@@ -28,7 +28,9 @@ class TaskConfig:
         rewards: ``{name: term}``: the step reward is their sum (a per-group term adds one column per finger group).
         terminations: ``{name: term}``: any of them ends the episode (after ``check_after`` frames).
         curriculum: ``{name: term}`` schedules of the frame count: ``threshold_scale`` (terminations),
-            ``gravity`` and ``object_friction`` (physics scales, training only); a missing one stays at 1.
+            ``gravity`` and ``object_friction`` (physics scales, training only; a missing one stays at 1) and
+            ``object_assist`` (the scale of ``object_assist``; training only).
+        object_assist: a virtual object controller's wrench term (:mod:`maniptrans.envs.object_assist`), or null.
     """
 
     name: str = MISSING
@@ -39,6 +41,7 @@ class TaskConfig:
     rewards: dict[str, Any] = field(default_factory=dict)
     terminations: dict[str, Any] = field(default_factory=dict)
     curriculum: dict[str, Any] = field(default_factory=dict)
+    object_assist: Any = None
 
 
 @dataclass

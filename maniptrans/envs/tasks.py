@@ -28,6 +28,8 @@ TERM_KINDS: dict[str, tuple[str, ...]] = {
     "terminations": ("state", "ref", "ctx"),
     "curriculum": ("frames",),
 }
+#: the positional arguments of a task's ``object_assist`` wrench (:mod:`maniptrans.envs.object_assist`)
+ASSIST_ARGS = ("state", "ref", "inertia", "gravity")
 
 
 @dataclass(frozen=True)
@@ -41,6 +43,8 @@ class Task:
             finger group.
         terminations: ``{name: term}``.
         curriculum: ``{name: schedule}`` (see :mod:`maniptrans.envs.curriculum`).
+        object_assist: the virtual object controller's wrench (:mod:`maniptrans.envs.object_assist`), scaled by
+            the ``object_assist`` curriculum term in training; None: no assist.
         check_after: frames of an episode before terminations apply.
         needs_objects: the sequences must have objects.
         init_noise: wrist/joint noise at reference state initialisation.
@@ -52,6 +56,7 @@ class Task:
     rewards: dict[str, Callable] = field(default_factory=dict)
     terminations: dict[str, Callable] = field(default_factory=dict)
     curriculum: dict[str, Callable] = field(default_factory=dict)
+    object_assist: Callable | None = None
     check_after: int = 20
     needs_objects: bool = False
     init_noise: bool = True
@@ -157,7 +162,7 @@ def build_task(node: str | Mapping, where: str = "stage.env.task") -> Task:
             choices, or an unknown key; the message names the key.
     """
     cfg = resolve_task_node(node)
-    known = {"name", "needs_objects", "check_after", "init_noise", *TERM_KINDS}
+    known = {"name", "needs_objects", "check_after", "init_noise", "object_assist", *TERM_KINDS}
     if unknown := sorted(set(cfg) - known):
         raise ValueError(f"{where}: unknown keys {unknown}; a task has {sorted(known)}")
     if not cfg.get("name"):
@@ -174,11 +179,20 @@ def build_task(node: str | Mapping, where: str = "stage.env.task") -> Task:
         }
     if not terms["observations"]:
         raise ValueError(f"{where}.observations: a task needs at least one observation group")
+    assist = cfg.get("object_assist")
+    if assist is not None:
+        assist = build_term(assist, ASSIST_ARGS, f"{where}.object_assist")
+        if "object_assist" not in terms["curriculum"]:
+            raise ValueError(
+                f"{where}.object_assist: needs the schedule that scales it, curriculum.object_assist "
+                "(e.g. a linear_ramp from 1 to 0)"
+            )
     return Task(
         name=cfg["name"],
         check_after=int(cfg.get("check_after", 20)),
         needs_objects=bool(cfg.get("needs_objects", False)),
         init_noise=bool(cfg.get("init_noise", True)),
+        object_assist=assist,
         config=cfg,
         **terms,
     )

@@ -25,6 +25,7 @@ from maniptrans.data.schema import Sequence
 from maniptrans.embodiments import Embodiment
 from maniptrans.envs.config import EnvConfig
 from maniptrans.envs.curriculum import GRAVITY, OBJECT_FRICTION, Curriculum
+from maniptrans.envs.object_assist import OBJECT_ASSIST
 from maniptrans.envs.observations import ObsContext
 from maniptrans.envs.reference import HandInit, ReferenceBank
 from maniptrans.envs.rewards import RewardContext
@@ -118,6 +119,8 @@ class TrackingEnv(EnvBase):
             compile=cfg.compile,
         )
         self.curriculum = Curriculum(self.task.curriculum, cfg.training)
+        #: whether the virtual object controller may act (training, with objects); it stops once its scale is 0
+        self._assisting = bool(cfg.training and self.task.object_assist is not None and self.num_objects)
         self._make_specs()
 
     # ------------------------------------------------------------------ set-up
@@ -163,6 +166,8 @@ class TrackingEnv(EnvBase):
         self.object_friction = (
             torch.as_tensor(m.geom_friction[self.object_geoms.numpy(), 0]) if len(self.object_geoms) else torch.zeros(0)
         )
+        # (K,) each object's mean principal moment of inertia (kg m^2), for the object assist's torque
+        self.object_inertia = torch.as_tensor(m.body_inertia[self.reader.obj_body.numpy()].mean(-1), dtype=TERM_DTYPE)
         # targets of the robot root from the human wrist, per sequence and frame
         # the wrist targets: the retargeted robot root when initial states come from retargeting (consistent with
         # the finger targets it was fitted to), else the human wrist through the embodiment's alignment
@@ -397,9 +402,27 @@ class TrackingEnv(EnvBase):
             f = (self.object_friction * friction).expand(self.cfg.num_envs, -1)
             self.backend.set_geom_friction(self.object_geoms, f)
 
+    def _apply_object_assist(self) -> None:
+        """The virtual object controller's wrench towards each env's next reference frame, times its curriculum
+        scale (training only; once the scale reaches 0 the wrench is cleared and never computed again)."""
+        if not self._assisting:
+            return
+        scale = self.curriculum.value(OBJECT_ASSIST)
+        bodies = self.reader.obj_body
+        if scale <= 0.0:
+            self.backend.set_body_wrench(bodies, torch.zeros(self.cfg.num_envs, len(bodies), 6))
+            self._assisting = False
+            return
+        ahead = self.seq * self._key_stride + self.t + 1
+        valid = self._next_cache is not None and torch.equal(self._next_key, ahead)
+        rows = self._next_cache if valid else self.next_reference_rows()
+        wrench = self.task.object_assist(self.state, self.bank.unpack(rows), self.object_inertia, self.obs_ctx.gravity)
+        self.backend.set_body_wrench(bodies, scale * wrench)
+
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         self._apply_curriculum()
         self._apply_action(tensordict["action"])
+        self._apply_object_assist()
         diverged = self.backend.step(self.sim_cfg.substeps)
         self.t += 1
         self.steps += 1

@@ -141,6 +141,11 @@ class SimBackend(ABC):
     def set_geom_friction(self, geom_ids: torch.Tensor, friction: torch.Tensor) -> None:
         """Per-simulation sliding friction ``(N, G)`` of geoms ``geom_ids`` ``(G,)``."""
 
+    @abstractmethod
+    def set_body_wrench(self, body_ids: torch.Tensor, wrench: torch.Tensor) -> None:
+        """Apply ``wrench`` ``(N, B, 6)`` (force in N, then torque in N m; world frame, at each centre of mass) to
+        bodies ``body_ids`` ``(B,)`` from the next step on, until set again or the simulation is reset."""
+
     # ------------------------------------------------------------------ helpers shared by backends
     def _diverged(self, time_before: torch.Tensor, nsub: int) -> torch.Tensor:
         """Divergence test after a step.

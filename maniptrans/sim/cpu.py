@@ -38,6 +38,7 @@ class CPUBackend(ViewedState, SimBackend):
         "actuator_force",
         "sensordata",
         "time",
+        "xfrc_applied",
     )
 
     def __init__(self, model: mujoco.MjModel, num_envs: int, nthread: int = 0):
@@ -100,3 +101,7 @@ class CPUBackend(ViewedState, SimBackend):
         if self._friction is None:
             self._friction = self.batch.expand("geom_friction")
         self._friction[:, geom_ids.cpu().numpy(), 0] = friction.cpu().numpy()
+
+    def set_body_wrench(self, body_ids: torch.Tensor, wrench: torch.Tensor) -> None:
+        """See :meth:`SimBackend.set_body_wrench`: written into each simulation's ``xfrc_applied``."""
+        self._views["xfrc_applied"][:, body_ids] = wrench.to(self._views["xfrc_applied"])

@@ -170,6 +170,7 @@ class WarpBackend(ViewedState, SimBackend):
             "sensordata": wp.to_torch(d.sensordata),
             "time": wp.to_torch(d.time),
             "overflow": wp.to_torch(d.overflow),
+            "xfrc_applied": wp.to_torch(d.xfrc_applied),  # (N, nbody, 6)
         }
         self._gravity = wp.to_torch(self.m.opt.gravity)  # (N, 3)
         self._friction = wp.to_torch(self.m.geom_friction)  # (N, ngeom, 3)
@@ -297,6 +298,12 @@ class WarpBackend(ViewedState, SimBackend):
         self._gravity[:] = gravity.to(self._gravity)
         if self.reuse_stages:
             self.forward()  # the bias forces of the velocity stage hold gravity
+
+    def set_body_wrench(self, body_ids: torch.Tensor, wrench: torch.Tensor) -> None:
+        """See :meth:`SimBackend.set_body_wrench`: written in place into ``xfrc_applied`` (a reset zeroes the reset
+        worlds' rows)."""
+        ids = torch.as_tensor(body_ids, device=self.device, dtype=torch.long)
+        self._views["xfrc_applied"][:, ids] = wrench.to(self._views["xfrc_applied"])
 
     def set_geom_friction(self, geom_ids: torch.Tensor, friction: torch.Tensor) -> None:
         """See :meth:`SimBackend.set_geom_friction`: friction ``(N, G)`` of geoms ``(G,)``; acts from the next step."""
