@@ -39,6 +39,7 @@ class ViewedState:
     actuator_force = property(lambda self: self._views["actuator_force"])
     sensordata = property(lambda self: self._views["sensordata"])
     time = property(lambda self: self._views["time"])
+    xfrc_applied = property(lambda self: self._views["xfrc_applied"])
 
 
 class SimBackend(ABC):

@@ -103,7 +103,9 @@ def test_a_missing_parameter_is_named():
 
 
 def test_an_unknown_task_name_lists_the_known_ones():
-    with pytest.raises(FileNotFoundError, match=r"known tasks: \['imitator', 'residual', 'residual_retarget'"):
+    with pytest.raises(
+        FileNotFoundError, match=r"known tasks: \['imitator', 'residual', 'residual_assist', 'residual_retarget'"
+    ):
         task_config("residul")
 
 
