@@ -49,6 +49,32 @@ def reward_slope(history: list[float], window: int) -> float:
     return float((x * (y - y.mean())).sum() / (x * x).sum().clamp_min(1e-12))
 
 
+class DistributionCapture:
+    """The ``(loc, scale)`` the actor's network returned in its last forward while armed (a forward hook).
+
+    The PPO loss runs the actor on each minibatch; the bounds loss and the KL need the same distribution parameters,
+    which the hook hands over instead of a second forward of the actor (with a residual, also of the frozen
+    imitators) on the same minibatch.
+    """
+
+    def __init__(self, actor):
+        # the innermost module writing "loc" (the actor itself lists it among its outputs too)
+        nets = [m.module for m in actor.modules() if isinstance(m, TensorDictModule) and "loc" in m.out_keys]
+        self.armed, self.output = False, None
+        self._handle = nets[-1].register_forward_hook(self._keep) if nets else None
+
+    def _keep(self, module, args, output) -> None:
+        if self.armed:
+            self.output = output
+
+    def __enter__(self) -> DistributionCapture:
+        self.armed, self.output = self._handle is not None, None
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.armed = False
+
+
 class DenormalizedValue(nn.Module):
     """Critic in reward units for the advantage estimator: ``denorm(critic(obs))``."""
 
@@ -111,6 +137,7 @@ class PPO:
         self.state = PPOState(lr=cfg.lr)
         self.skipped_steps = 0
         self.optim = torch.optim.Adam(self.params, lr=self._current_lr())
+        self._dist = DistributionCapture(actor)
 
     def _current_lr(self) -> float:
         c = self.cfg
@@ -147,7 +174,7 @@ class PPO:
     def update(self, batch: TensorDictBase) -> dict[str, float]:
         """Epochs of minibatch updates on a prepared batch ``(N, T)``; returns mean losses and the KL."""
         c = self.cfg
-        flat = batch.reshape(-1)
+        flat = batch.reshape(-1).select(*self._update_keys(batch), strict=False)  # what the loss reads, only
         n = flat.shape[0]
         mb = min(c.minibatch_size, n)
         stats: dict[str, list[float]] = {"loss_objective": [], "loss_critic": [], "loss_bounds": [], "kl": []}
@@ -157,9 +184,13 @@ class PPO:
             for start in range(0, n - mb + 1, mb):
                 sub = flat[perm[start : start + mb]]
                 old_loc, old_scale = sub.get("loc").clone(), sub.get("scale").clone()
-                losses = self.loss(sub)
-                params = self.actor.get_dist_params(sub.select(*self.obs_keys).clone())
-                loc, scale = params.get("loc"), params.get("scale")
+                with self._dist as captured:
+                    losses = self.loss(sub)
+                if captured.output is not None:  # the loss's own forward of the actor
+                    loc, scale = captured.output
+                else:
+                    params = self.actor.get_dist_params(sub.select(*self.obs_keys).clone())
+                    loc, scale = params.get("loc"), params.get("scale")
                 b = bounds_loss(loc)
                 total = losses["loss_objective"] + losses["loss_critic"] + c.bounds_loss_coeff * b
                 if "loss_entropy" in losses.keys():
@@ -186,6 +217,16 @@ class PPO:
         out["lr"] = self._current_lr()
         out["skipped_steps"] = self.skipped_steps
         return out
+
+    def _update_keys(self, batch: TensorDictBase) -> list:
+        """The entries of a batch the minibatch loop reads: the actor's and the critic's inputs, the loss's own
+        keys (action, its log-prob, advantage, value target, value) and the collected ``loc``/``scale``. Indexing
+        only these, rather than the whole batch with its ``next`` entries, is most of what a minibatch costs in
+        TensorDict work."""
+        keys = {*self.obs_keys, *self.critic.in_keys, "loc", "scale"}
+        tk = self.loss.tensor_keys
+        keys |= {tk.action, tk.sample_log_prob, tk.advantage, tk.value_target, tk.value}
+        return [k for k in keys if k in batch.keys(include_nested=True)]
 
     def _adapt_lr(self, kl: float) -> None:
         c = self.cfg

@@ -30,3 +30,52 @@ def test_a_flat_reward_stops_training_only_once_the_evaluations_stop_improving()
     assert not stop_early(True, 100, 40)  # an evaluation improved 60 iterations ago: go on
     assert stop_early(True, 104, 40)  # 64 iterations without improvement
     assert not stop_early(False, 104, 40)
+
+
+def _tiny_actor_and_loss():
+    from tensordict.nn import TensorDictModule
+    from torchrl.modules import IndependentNormal, ProbabilisticActor
+    from torchrl.objectives import ClipPPOLoss
+
+    class Net(torch.nn.Module):
+        def __init__(self):
+            super().__init__()
+            self.lin = torch.nn.Linear(3, 2)
+            self.calls = 0
+
+        def forward(self, x):
+            self.calls += 1
+            return self.lin(x), torch.full((x.shape[0], 2), 0.5)
+
+    net = Net()
+    actor = ProbabilisticActor(
+        TensorDictModule(net, ["obs"], ["loc", "scale"]),
+        in_keys=["loc", "scale"],
+        distribution_class=IndependentNormal,
+        return_log_prob=True,
+    )
+    critic = TensorDictModule(torch.nn.Linear(3, 1), ["obs"], ["state_value"])
+    return net, actor, ClipPPOLoss(actor, critic)
+
+
+def test_the_loss_hands_over_its_distribution_so_the_actor_runs_once_per_minibatch():
+    from tensordict import TensorDict
+
+    from maniptrans.rl.ppo import DistributionCapture
+
+    net, actor, loss = _tiny_actor_and_loss()
+    capture = DistributionCapture(actor)
+    td = TensorDict({"obs": torch.randn(8, 3)}, [8])
+    with torch.no_grad():
+        actor(td)
+    td.update({"advantage": torch.randn(8, 1), "value_target": torch.randn(8, 1), "state_value": torch.randn(8, 1)})
+    net.calls = 0
+    with capture as captured:
+        loss(td)
+    assert net.calls == 1 and captured.output is not None
+    loc, scale = captured.output
+    assert loc.requires_grad  # the loss's own graph: the bounds loss backpropagates through it
+    assert torch.allclose(loc, net.lin(td["obs"])) and torch.equal(scale, torch.full((8, 2), 0.5))
+    with torch.no_grad():
+        actor(td)  # outside the context nothing is kept
+    assert not capture.armed and captured.output[0] is loc
