@@ -2,10 +2,10 @@
 
 For each ``num_envs`` the env runs ``--frames`` frames with zero actions (no policy), resetting finished envs as a
 collector does. Then a fresh persistent ``mujoco.batch.Batch`` on the same scene replays exactly the physics calls
-of that run: the same start states, the same controls before every step, the same resets to the same states
-(``reset`` + ``forward`` of those simulations), the same per-simulation gravity and object friction as the
-curriculum sets them (``expand``), the same ``step`` stage. The replay must end in the env's final state bit for
-bit, or the script stops. Columns:
+of that run (``physics_replay.py``): the same start states, the same controls before every step, the same resets to
+the same states (``reset`` + ``forward`` of those simulations), the same per-simulation gravity and object friction
+as the curriculum sets them (``expand``), the same ``step`` stage. The replay must end in the env's final state bit
+for bit, or the script stops. Columns:
 
 - ``raw frames/s``: that replay, physics only: the ceiling for this workload;
 - ``raw fixed-ctrl``: the same batch stepped from the env's start states with constant controls and no resets
@@ -30,18 +30,14 @@ import os
 import statistics
 import time
 
-import mujoco
-import mujoco.batch
-import numpy as np
 import torch
 from omegaconf import OmegaConf
+from physics_replay import PhysicsRecorder, fixed_ctrl_seconds, replay_seconds
 
 from maniptrans.config import EnvConfig, SimConfig, SyntheticDataConfig
 from maniptrans.data.loaders import load_data
 from maniptrans.embodiments import load_embodiment
 from maniptrans.envs.tracking import TrackingEnv
-
-STAGE = mujoco.mjtStage
 
 
 def rss_mb() -> float:
@@ -64,103 +60,30 @@ def make_env(emb, seq, sim, task: str, num_envs: int, terminations: bool, compil
     return TrackingEnv(emb, [seq], OmegaConf.structured(cfg), sim)
 
 
-def run_env(env: TrackingEnv, frames: int) -> tuple[float, int, tuple[np.ndarray, ...], list[tuple]]:
+def run_env(env: TrackingEnv, frames: int) -> tuple[float, int, PhysicsRecorder]:
     """Time ``frames`` zero-action frames with partial resets, recording every physics call.
 
     Returns:
-        Seconds, envs reset, the state after the initial full reset ``(qpos, qvel, ctrl)`` and the calls (steps,
-        resets, gravity and friction changes): the recording (a copy of the controls per step, of the new states
-        per reset) is inside the timing, so the env's time is if anything overstated.
+        Seconds, envs reset and the recording (:class:`PhysicsRecorder`: a copy of the controls per step, of the
+        new states per reset, inside the timing, so the env's time is if anything overstated).
     """
-    b, log = env.backend, []
-    step, reset, set_gravity, set_friction = b.step, b.reset, b.set_gravity, b.set_geom_friction
-
-    def logged_gravity(gravity):
-        log.append(("gravity", gravity.numpy().copy()))
-        set_gravity(gravity)
-
-    def logged_friction(geoms, friction):
-        log.append(("friction", geoms.numpy().copy(), friction.numpy().copy()))
-        set_friction(geoms, friction)
-
-    def logged_step(nsub):
-        log.append(("step", b.ctrl.numpy().copy(), nsub))
-        return step(nsub)
-
-    def logged_reset(ids, qpos, qvel):
-        reset(ids, qpos, qvel)
-        idx = ids.numpy().copy()
-        log.append(("reset", idx, b.qpos.numpy()[idx].copy(), b.qvel.numpy()[idx].copy()))
-
     zeros = torch.zeros(env.cfg.num_envs, env.action_dim)
     td = env.reset()
-    start_state = tuple(getattr(b, k).numpy().copy() for k in ("qpos", "qvel", "ctrl"))
-    # the curriculum's current per-env gravity and object friction, then every change of them
-    env._applied_scales = None
-    b.set_gravity, b.set_geom_friction = logged_gravity, logged_friction
-    env._apply_curriculum()
-    b.step, b.reset = logged_step, logged_reset
-    resets, t = 0, time.perf_counter()
-    for _ in range(frames):
-        td["action"] = zeros
-        out = env.step(td)["next"]
-        done = out["done"]
-        if done.any():
-            resets += int(done.sum())
-            td = env.reset(out.select("done").update({"_reset": done}))
-        else:
-            td = out
-    seconds = time.perf_counter() - t
-    b.step, b.reset, b.set_gravity, b.set_geom_friction = step, reset, set_gravity, set_friction
-    return seconds, resets, start_state, log
-
-
-def replay_batch(model, num_envs: int, start, log, threads: int) -> tuple[mujoco.batch.Batch, list[tuple]]:
-    """A fresh persistent batch in the recorded start state, with per-simulation gravity and friction (as the env's
-    curriculum has them), and the log of the calls to replay."""
-    batch = mujoco.batch.Batch(model, num_envs, nthread=threads, persistent=True)
-    gravity, friction = batch.expand("opt.gravity"), batch.expand("geom_friction")
-    while log and log[0][0] in ("gravity", "friction"):  # the settings in force at the start
-        apply_setting(log.pop(0), gravity, friction)
-    for name, value in zip(("qpos", "qvel", "ctrl"), start, strict=True):
-        batch.bind(name)[:] = value
-    batch.forward()
-    return batch, log
-
-
-def apply_setting(entry: tuple, gravity: np.ndarray, friction: np.ndarray) -> None:
-    if entry[0] == "gravity":
-        gravity[:] = entry[1]
-    else:
-        friction[:, entry[1], 0] = entry[2]
-
-
-def replay_seconds(model, num_envs: int, start, log, threads: int) -> tuple[float, np.ndarray]:
-    """Seconds of raw physics for the recorded calls, and the final ``qpos`` (it matches the env's bit for bit)."""
-    batch, log = replay_batch(model, num_envs, start, list(log), threads)
-    qpos, qvel, ctrl = batch.bind("qpos"), batch.bind("qvel"), batch.bind("ctrl")
-    gravity, friction = batch.expand("opt.gravity"), batch.expand("geom_friction")
-    t = time.perf_counter()
-    for entry in log:
-        if entry[0] == "step":
-            ctrl[:] = entry[1]
-            batch.step(nstep=entry[2], stage=STAGE.mjSTAGE_VEL)
-        elif entry[0] == "reset":
-            _, idx, q, v = entry
-            batch.reset(idx, stage=STAGE.mjSTAGE_NONE)
-            qpos[idx], qvel[idx] = q, v
-            batch.forward(idx, stage=STAGE.mjSTAGE_VEL)
-        else:
-            apply_setting(entry, gravity, friction)
-    return time.perf_counter() - t, qpos.copy()
-
-
-def fixed_ctrl_seconds(model, num_envs: int, start, log, frames: int, substeps: int, threads: int) -> float:
-    batch, _ = replay_batch(model, num_envs, start, list(log), threads)
-    t = time.perf_counter()
-    for _ in range(frames):
-        batch.step(nstep=substeps, stage=STAGE.mjSTAGE_VEL)
-    return time.perf_counter() - t
+    with PhysicsRecorder(env.backend) as recorder:
+        env._applied_scales = None  # the curriculum's current per-env gravity and object friction are recorded
+        env._apply_curriculum()
+        resets, t = 0, time.perf_counter()
+        for _ in range(frames):
+            td["action"] = zeros
+            out = env.step(td)["next"]
+            done = out["done"]
+            if done.any():
+                resets += int(done.sum())
+                td = env.reset(out.select("done").update({"_reset": done}))
+            else:
+                td = out
+        seconds = time.perf_counter() - t
+    return seconds, resets, recorder
 
 
 def main() -> None:
@@ -191,13 +114,10 @@ def main() -> None:
         run_env(env, 4)  # warm-up (and compilation with --compile)
         env_s, raw_s, fixed_s, resets = [], [], [], 0
         for _ in range(args.repeats):
-            seconds, resets, start, log = run_env(env, args.frames)
+            seconds, resets, recorder = run_env(env, args.frames)
             env_s.append(seconds)
-            raw, final_qpos = replay_seconds(env.scene.model, n, start, log, threads)
-            if not np.array_equal(final_qpos, env.backend.qpos.numpy()):
-                raise RuntimeError("the replay did not reproduce the env's trajectory: the comparison is invalid")
-            raw_s.append(raw)
-            fixed_s.append(fixed_ctrl_seconds(env.scene.model, n, start, log, args.frames, sim.substeps, threads))
+            raw_s.append(replay_seconds(env.scene.model, recorder, threads, env.backend.qpos.numpy()))
+            fixed_s.append(fixed_ctrl_seconds(env.scene.model, recorder, threads, args.frames, sim.substeps))
         frames = n * args.frames
         env_t, raw_t, fixed_t = (statistics.median(x) for x in (env_s, raw_s, fixed_s))
         print(

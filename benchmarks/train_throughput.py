@@ -1,15 +1,23 @@
-"""End-to-end PPO training frames/s on this machine, imitator and residual, paper network vs ``ppo_cpu``.
+"""End-to-end PPO training frames/s over raw physics frames/s of the same workload, side by side in one run.
 
 Each row trains for ``--iterations`` PPO iterations through the project's own ``train()`` (TorchRL collector, GAE,
-ClipPPOLoss) and prints frames/s and the share of wall time spent in simulation (physics and env code), policy
-inference while collecting, and the PPO update, side by side in one run.
+ClipPPOLoss) while every physics call of its env is recorded; then a fresh ``mujoco.batch.Batch`` with the same
+threads replays exactly those calls (``physics_replay.py``: same states, controls, resets, gravity and friction,
+bit for bit). Columns:
 
-- imitator: Inspire right hand on synthetic hand-only clips (``data=hand_only``), ``--num-envs`` envs.
-- residual: Inspire right hand on the bundled ``grasp_lift_box`` sample on top of a frozen imitator (the bundled
-  ``embodiments/inspire/imitator_right.pt`` of the same network when it exists, else a one-iteration imitator
-  trained here: its weights do not change the throughput).
+- ``train frames/s``: frames trained per second of the training loop (collection and updates);
+- ``raw frames/s``: the replay, physics only: the floor for this scene, env count and thread budget;
+- ``train/raw``: the headline ratio (issue #15's targets: >= 0.4 single-hand residual, >= 0.35 bimanual, ppo_cpu);
+- ``simulation``, ``inference``, ``update``: shares of the training loop's wall time (physics and env code, policy
+  inference while collecting, PPO update with GAE).
 
-Usage: python benchmarks/train_throughput.py [--iterations 4] [--num-envs 256] [--threads 0]
+Rows (Inspire): ``imitator`` on synthetic right-hand clips (``data=hand_only``); ``residual`` on the bundled
+single-hand ``grasp_lift_box``; ``bimanual`` (residual) on the bundled two-hand ``bimanual_lift``; each with
+``algo=ppo_cpu`` and the paper's network (``algo=ppo``). The residual rows stand on the bundled imitators (their
+frozen forward is a small share of the update).
+
+Usage: python benchmarks/train_throughput.py [--iterations 4] [--num-envs 128] [--threads 0]
+                                             [--rows imitator,residual,bimanual] [--nets ppo_cpu,ppo]
 """
 
 from __future__ import annotations
@@ -21,6 +29,7 @@ from pathlib import Path
 
 import torch
 from omegaconf import OmegaConf
+from physics_replay import PhysicsRecorder, replay_seconds
 
 from maniptrans.config import (
     CollectorConfig,
@@ -55,19 +64,25 @@ def algo_preset(name: str):
     return cfg.algo
 
 
-def run(env, policy, algo, stage_cfg, meta: dict, iterations: int, run_dir: Path) -> dict:
-    """Train for ``iterations`` PPO iterations (no checkpoints on the way, no evaluation)."""
+def run(env, policy, algo, stage_cfg, meta: dict, iterations: int, run_dir: Path, threads: int) -> dict:
+    """Train for ``iterations`` PPO iterations (no checkpoints on the way, no evaluation), recording the physics;
+    then replay it. Adds ``raw_frames_per_s`` to the training summary."""
     frames = env.cfg.num_envs * algo.horizon * iterations
     stage_cfg = OmegaConf.merge(stage_cfg, {"total_frames": frames, "checkpoint_every": 10**6})
     collector, logger = OmegaConf.structured(CollectorConfig()), OmegaConf.structured(LoggerConfig(progress=False))
-    return train(TrainingRun(env, policy, algo, collector, logger, stage_cfg, run_dir, meta))
+    with PhysicsRecorder(env.backend) as recorder:
+        result = train(TrainingRun(env, policy, algo, collector, logger, stage_cfg, run_dir, meta))
+    seconds = replay_seconds(env.scene.model, recorder, threads, env.backend.qpos.numpy())
+    result["raw_frames_per_s"] = recorder.steps * env.cfg.num_envs / seconds
+    return result
 
 
 def row(task: str, net: str, result: dict) -> str:
     t = result["time_s"]
     total = sum(t.values()) or 1.0
+    fps, raw = result["frames_per_s"], result["raw_frames_per_s"]
     return (
-        f"{task:>9}{net:>9}{result['frames_per_s']:>12,.0f}"
+        f"{task:>9}{net:>9}{fps:>16,.0f}{raw:>14,.0f}{fps / raw:>11.2f}"
         f"{t['simulation'] / total:>12.0%}{t['inference'] / total:>11.0%}{t['update'] / total:>9.0%}"
     )
 
@@ -75,53 +90,63 @@ def row(task: str, net: str, result: dict) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--iterations", type=int, default=4)
-    ap.add_argument("--num-envs", type=int, default=256)
+    ap.add_argument("--num-envs", type=int, default=128, help="envs per row (the main job trains 128)")
     ap.add_argument("--threads", type=int, default=0, help="physics and torch threads (0: all cores)")
+    ap.add_argument("--rows", default="imitator,residual,bimanual")
+    ap.add_argument("--nets", default="ppo_cpu,ppo")
     args = ap.parse_args()
     threads = args.threads or os.cpu_count()
     torch.set_num_threads(threads)
     torch.manual_seed(0)
     emb = load_embodiment("inspire")
     sim = OmegaConf.structured(SimConfig(threads=threads))
-    hand_only = [
-        single_side(s, "right")
-        for s in load_data(OmegaConf.structured(SyntheticDataConfig(kind="hand_only", num_sequences=8, seconds=4.0)))
-    ]
-    sample = load_data(
-        OmegaConf.structured(NpzDataConfig(path=str(ROOT / "datasets" / "samples"), sequences=["grasp_lift_box"]))
-    )
-    inits_imitator = retargeted_inits(emb, hand_only, ["right"])
-    inits_residual = retargeted_inits(emb, sample, ["right"])
+    rows = [r for r in args.rows.split(",") if r]
+    samples = {"residual": "grasp_lift_box", "bimanual": "bimanual_lift"}
+    data, inits = {}, {}
+    if "imitator" in rows:
+        data["imitator"] = [
+            single_side(s, "right")
+            for s in load_data(
+                OmegaConf.structured(SyntheticDataConfig(kind="hand_only", num_sequences=8, seconds=4.0))
+            )
+        ]
+        inits["imitator"] = retargeted_inits(emb, data["imitator"], ["right"])
+    for r in rows:
+        if r in samples:
+            npz = NpzDataConfig(path=str(ROOT / "datasets" / "samples"), sequences=[samples[r]])
+            data[r] = load_data(OmegaConf.structured(npz))
+            inits[r] = retargeted_inits(emb, data[r], data[r][0].sides)
+    imitators = {side: str(ROOT / "embodiments" / "inspire" / f"imitator_{side}.pt") for side in ("right", "left")}
     print(
-        f"inspire right hand, {args.num_envs} envs, {args.iterations} PPO iterations per row, {threads} threads, "
+        f"inspire, {args.num_envs} envs, {args.iterations} PPO iterations per row, {threads} threads, "
         f"{os.cpu_count()} CPUs"
     )
-    print(f"{'task':>9}{'network':>9}{'frames/s':>12}{'simulation':>12}{'inference':>11}{'update':>9}")
+    print(
+        f"{'task':>9}{'network':>9}{'train frames/s':>16}{'raw frames/s':>14}{'train/raw':>11}"
+        f"{'simulation':>12}{'inference':>11}{'update':>9}"
+    )
     with tempfile.TemporaryDirectory() as tmp:
-        for net in ("ppo_cpu", "ppo"):
+        for net in [n for n in args.nets.split(",") if n]:
             algo = algo_preset(net)
-            stage = ImitatorStageConfig()
-            stage.env.num_envs = args.num_envs
-            icfg = OmegaConf.structured(stage)
-            env = TrackingEnv(emb, hand_only, icfg.env, sim, ["right"], inits_imitator)
-            meta = {"task": "imitator", "embodiment": "inspire", "side": "right"}
-            policy = build_imitator_policy(env, algo.network)
-            result = run(env, policy, algo, icfg, meta, args.iterations, Path(tmp) / f"imitator_{net}")
-            print(row("imitator", net, result), flush=True)
-            bundled = ROOT / "embodiments" / "inspire" / "imitator_right.pt"
-            imitator = result["checkpoint"]
-            if bundled.exists() and torch.load(bundled, weights_only=False)["meta"]["network"]["trunk"] == list(
-                algo.network.trunk
-            ):
-                imitator = str(bundled)
-            rstage = ResidualStageConfig()
-            rstage.env.task, rstage.env.num_envs = "residual", args.num_envs
-            rcfg = OmegaConf.structured(rstage)
-            renv = TrackingEnv(emb, sample, rcfg.env, sim, ["right"], inits_residual)
-            policy = build_residual_policy(renv, algo.network, {"right": imitator})
-            rmeta = {"task": "residual", "embodiment": "inspire", "sides": ["right"]}
-            result = run(renv, policy, algo, rcfg, rmeta, args.iterations, Path(tmp) / f"residual_{net}")
-            print(row("residual", net, result), flush=True)
+            for r in rows:
+                sides = data[r][0].sides
+                if r == "imitator":
+                    stage = ImitatorStageConfig()
+                else:
+                    stage = ResidualStageConfig()
+                    stage.env.task = "residual"
+                stage.env.num_envs = args.num_envs
+                cfg = OmegaConf.structured(stage)
+                env = TrackingEnv(emb, data[r], cfg.env, sim, sides, inits[r])
+                if r == "imitator":
+                    policy = build_imitator_policy(env, algo.network)
+                    meta = {"task": "imitator", "embodiment": "inspire", "side": "right"}
+                else:
+                    policy = build_residual_policy(env, algo.network, {s: imitators[s] for s in sides})
+                    meta = {"task": "residual", "embodiment": "inspire", "sides": sides}
+                result = run(env, policy, algo, cfg, meta, args.iterations, Path(tmp) / f"{r}_{net}", threads)
+                print(row(r, net, result), flush=True)
+                del env, policy
 
 
 if __name__ == "__main__":

@@ -1,0 +1,126 @@
+"""Record every physics call an env's CPU backend makes, then replay them on a fresh ``mujoco.batch.Batch``.
+
+The replay is the raw-physics floor of exactly that workload: the same start states, the same controls before every
+step, the same resets to the same states, the same per-simulation gravity, object friction and applied wrenches as
+the env set them, the same ``step`` stage and thread count. It must end in the env's final state bit for bit, or
+:func:`replay_seconds` raises: then the comparison would be invalid. Used by ``env_throughput.py`` and
+``train_throughput.py``.
+"""
+
+from __future__ import annotations
+
+import time
+
+import mujoco
+import mujoco.batch
+import numpy as np
+
+STAGE = mujoco.mjtStage
+
+
+class PhysicsRecorder:
+    """While entered, log the backend's ``step``, ``reset``, ``set_gravity``, ``set_geom_friction`` and
+    ``set_body_wrench`` calls (with copies of the controls per step and of the new states per reset).
+
+    Attributes:
+        start: ``(qpos, qvel, ctrl, gravity, friction, xfrc_applied)`` on entering.
+        log: the calls, in order.
+        steps: env-batch control steps recorded (each one ``nsub`` physics steps of every simulation).
+    """
+
+    def __init__(self, backend):
+        self.backend, self.log, self.steps, self.start = backend, [], 0, None
+
+    def __enter__(self) -> PhysicsRecorder:
+        b = self.backend
+        calls = ("step", "reset", "set_gravity", "set_geom_friction", "set_body_wrench")
+        self._orig = {k: getattr(b, k) for k in calls}
+        batch = b.batch
+        self.start = (
+            *(getattr(b, k).numpy().copy() for k in ("qpos", "qvel", "ctrl")),
+            batch.expand("opt.gravity").copy(),
+            batch.expand("geom_friction").copy(),
+            b.xfrc_applied.numpy().copy(),
+        )
+        orig = self._orig
+
+        def step(nsub):
+            self.log.append(("step", b.ctrl.numpy().copy(), nsub))
+            self.steps += 1
+            return orig["step"](nsub)
+
+        def reset(ids, qpos, qvel):
+            orig["reset"](ids, qpos, qvel)
+            idx = ids.numpy().copy()
+            self.log.append(("reset", idx, b.qpos.numpy()[idx].copy(), b.qvel.numpy()[idx].copy()))
+
+        def set_gravity(gravity):
+            orig["set_gravity"](gravity)
+            self.log.append(("gravity", gravity.numpy().copy()))
+
+        def set_geom_friction(geoms, friction):
+            orig["set_geom_friction"](geoms, friction)
+            self.log.append(("friction", geoms.numpy().copy(), friction.numpy().copy()))
+
+        def set_body_wrench(bodies, wrench):
+            orig["set_body_wrench"](bodies, wrench)
+            self.log.append(("wrench", b.xfrc_applied.numpy().copy()))
+
+        for k, fn in zip(calls, (step, reset, set_gravity, set_geom_friction, set_body_wrench), strict=True):
+            setattr(b, k, fn)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for k, fn in self._orig.items():
+            setattr(self.backend, k, fn)
+
+
+def replay_seconds(model: mujoco.MjModel, recorder: PhysicsRecorder, threads: int, final_qpos: np.ndarray) -> float:
+    """Seconds of raw physics for the recorded calls on a fresh persistent batch of ``threads`` threads.
+
+    Raises:
+        RuntimeError: the replay did not end in ``final_qpos`` (the env's state) bit for bit.
+    """
+    qpos0, qvel0, ctrl0, gravity0, friction0, xfrc0 = recorder.start
+    batch = mujoco.batch.Batch(model, len(qpos0), nthread=threads, persistent=True)
+    qpos, qvel, ctrl, xfrc = (batch.bind(k) for k in ("qpos", "qvel", "ctrl", "xfrc_applied"))
+    gravity, friction = batch.expand("opt.gravity"), batch.expand("geom_friction")
+    gravity[:], friction[:], xfrc[:] = gravity0, friction0, xfrc0
+    qpos[:], qvel[:], ctrl[:] = qpos0, qvel0, ctrl0
+    batch.forward()
+    t = time.perf_counter()
+    for entry in recorder.log:
+        kind = entry[0]
+        if kind == "step":
+            ctrl[:] = entry[1]
+            batch.step(nstep=entry[2], stage=STAGE.mjSTAGE_VEL)
+        elif kind == "reset":
+            _, idx, q, v = entry
+            batch.reset(idx, stage=STAGE.mjSTAGE_NONE)
+            qpos[idx], qvel[idx] = q, v
+            batch.forward(idx, stage=STAGE.mjSTAGE_VEL)
+        elif kind == "gravity":
+            gravity[:] = entry[1]
+        elif kind == "friction":
+            friction[:, entry[1], 0] = entry[2]
+        else:
+            xfrc[:] = entry[1]
+    seconds = time.perf_counter() - t
+    if not np.array_equal(qpos, final_qpos):
+        raise RuntimeError("the replay did not reproduce the env's trajectory: the comparison is invalid")
+    return seconds
+
+
+def fixed_ctrl_seconds(model: mujoco.MjModel, recorder: PhysicsRecorder, threads: int, frames: int, nsub: int):
+    """Seconds for ``frames`` steps of the same batch from the recorded start states with constant controls and no
+    resets (the cheaper motion of hands that neither move their fingers nor restart)."""
+    qpos0, qvel0, ctrl0, gravity0, friction0, xfrc0 = recorder.start
+    batch = mujoco.batch.Batch(model, len(qpos0), nthread=threads, persistent=True)
+    batch.expand("opt.gravity")[:], batch.expand("geom_friction")[:] = gravity0, friction0
+    for k, v in zip(("qpos", "qvel", "ctrl", "xfrc_applied"), (qpos0, qvel0, ctrl0, xfrc0), strict=True):
+        batch.bind(k)[:] = v
+    batch.forward()
+    t = time.perf_counter()
+    for _ in range(frames):
+        batch.step(nstep=nsub, stage=STAGE.mjSTAGE_VEL)
+    return time.perf_counter() - t
