@@ -1,4 +1,5 @@
-"""Stage registry: ``stage.name -> function(cfg) -> result dict``, and the app's run entry point."""
+"""The built-in stages (each named by the ``run`` key of its ``conf/stage/<name>.yaml``) and the app's run entry
+point, which calls the function ``stage.run`` names."""
 
 from __future__ import annotations
 
@@ -17,24 +18,22 @@ from maniptrans.atomic import temp_path
 log = logging.getLogger("maniptrans")
 
 Stage = Callable[[DictConfig, Path], dict[str, Any]]
-STAGES: dict[str, Stage] = {}
 
 
-def register_stage(name: str) -> Callable[[Stage], Stage]:
-    """Register a stage function under ``name`` (duplicate names raise)."""
+def stage_function(stage_cfg: DictConfig) -> Stage:
+    """The function ``stage.run`` names (``module.function``, ``(cfg, run_dir) -> result dict``).
 
-    def deco(fn: Stage) -> Stage:
-        if name in STAGES:
-            raise ValueError(f"stage '{name}' is registered twice")
-        STAGES[name] = fn
-        return fn
+    Raises:
+        ValueError: ``stage.run`` is missing or does not import (the message names the key and the stage).
+    """
+    from maniptrans.config import import_target
 
-    return deco
-
-
-def list_stages() -> list[str]:
-    """Names of the registered stages."""
-    return sorted(STAGES)
+    if not stage_cfg.get("run"):
+        raise ValueError(
+            f"stage.run: missing for stage '{stage_cfg.get('name')}': its conf/stage YAML names the stage's function "
+            "as module.function, e.g. run: maniptrans.app.info_stage"
+        )
+    return import_target(stage_cfg.run, "stage.run")
 
 
 def load_embodiment_from_cfg(cfg: DictConfig):
@@ -45,7 +44,6 @@ def load_embodiment_from_cfg(cfg: DictConfig):
     return Embodiment(cfg.embodiment, hydra_embodiment_yaml()).validate()
 
 
-@register_stage("info")
 def info_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     """Print the embodiment (DoF, joints and limits, keypoint map, fingertips, contact bodies, mass)."""
     emb = load_embodiment_from_cfg(cfg)
@@ -58,7 +56,6 @@ def info_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     }
 
 
-@register_stage("view")
 def view_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     """Build the scene (hands, table, objects) and render it offscreen to a PNG."""
     import mujoco
@@ -86,7 +83,6 @@ def view_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     return {"status": "ok", "image": str(out), "nbody": scene.model.nbody, "ngeom": scene.model.ngeom}
 
 
-@register_stage("data")
 def data_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     """Load and preprocess ``cfg.data``, write each sequence as ``.npz``, print a summary table."""
     from maniptrans.data.loaders import load_data
@@ -105,7 +101,6 @@ def data_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     return {"output_dir": str(out_dir), "sequences": rows}
 
 
-@register_stage("imitator")
 def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     """Train one imitator (stage 1) for ``stage.side`` on the hands of ``cfg.data``."""
     from maniptrans.data.loaders import load_data
@@ -150,7 +145,6 @@ def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     return result
 
 
-@register_stage("transfer")
 def transfer_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     """The main job: the residual stage on a bundled sample with the bundled imitators, then deterministic
     rollouts of the trained policy and of Retarget-Only, scored (Table 1), exported (DexManipNet), rendered (MP4)
@@ -292,14 +286,12 @@ def _train_residual(cfg: DictConfig, run_dir: Path, seq=None, emb=None) -> Train
     return TrainedResidual(result, policy.actor, emb, seq, meta, make_env, objects)
 
 
-@register_stage("residual")
 def residual_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     """Train a residual policy (stage 2) on one sequence of ``cfg.data`` on top of frozen imitators (or, with
     ``stage.base``, on the retargeted action or on nothing: the Retarget+Residual and RL-Only baselines)."""
     return _train_residual(cfg, run_dir).result
 
 
-@register_stage("collect")
 def collect_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     """Merge a dataset transfer (``stage.output_dir``) into one DexManipNet dataset, ``leaderboard.csv``,
     ``summary.md`` and plots, and print its progress; ``stage.watch`` refreshes until nothing is left to run."""
@@ -316,7 +308,6 @@ def collect_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     return result
 
 
-@register_stage("evaluate")
 def evaluate_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     """Deterministic rollouts of each method (baselines, trained checkpoints), scored like the paper's Table 1."""
     from maniptrans.eval.evaluate import run_evaluation
@@ -324,7 +315,6 @@ def evaluate_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     return run_evaluation(cfg, run_dir, load_embodiment_from_cfg(cfg))
 
 
-@register_stage("export")
 def export_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     """Roll out a policy (a built-in method or a residual checkpoint) and write a DexManipNet dataset."""
     from maniptrans.export.stage import run_export
@@ -332,7 +322,6 @@ def export_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     return run_export(cfg, run_dir, load_embodiment_from_cfg(cfg))
 
 
-@register_stage("render")
 def render_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     """A rollout of a built-in method to ``rollout.mp4`` and ``tracking_errors.png``; ``stage.run_dir``'s
     TensorBoard curves to ``training_curves.png``."""
@@ -342,12 +331,14 @@ def render_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
 
 
 def run(cfg: DictConfig) -> dict[str, Any]:
-    """Run the stage ``cfg.stage.name``: check the config's values, save it resolved, run, save ``result.json``."""
+    """Run the stage ``cfg.stage.run`` names: check the config's values, save it resolved, run, save
+    ``result.json``."""
     import torch
 
     from maniptrans.validation import validate_config
 
     validate_config(cfg)
+    stage = stage_function(cfg.stage)  # a bad stage.run fails before anything is written
     from maniptrans.sim.mujoco_log import route_mujoco_warnings
 
     route_mujoco_warnings()  # into the run's log
@@ -366,9 +357,7 @@ def run(cfg: DictConfig) -> dict[str, Any]:
         check_resume_config(run_dir, cfg)
     OmegaConf.save(cfg, run_dir / "resolved_config.yaml", resolve=True)
     name = cfg.stage.name
-    if name not in STAGES:
-        raise KeyError(f"unknown stage '{name}'; registered stages: {list_stages()}")
-    result = STAGES[name](cfg, run_dir)
+    result = stage(cfg, run_dir)
     tmp = temp_path(run_dir / "result.json")
     tmp.write_text(json.dumps(result, indent=2, default=str))
     tmp.replace(run_dir / "result.json")

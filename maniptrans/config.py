@@ -117,6 +117,26 @@ def conf_dir() -> Path:
     return Path(__file__).resolve().parents[1] / "conf"
 
 
+def import_target(path: str, key: str):
+    """The function a config names by its dotted path (``module.function``, as Hydra's ``_target_``).
+
+    Raises:
+        ValueError: the path is empty or does not import; the message names the config ``key``.
+    """
+    import importlib
+
+    module, _, name = str(path or "").rpartition(".")
+    if not module:
+        raise ValueError(f"{key}: expected a function as module.function, got {path!r}")
+    try:
+        fn = getattr(importlib.import_module(module), name)
+    except (ImportError, AttributeError) as e:
+        raise ValueError(f"{key}: cannot import {path!r} ({e})") from None
+    if not callable(fn):
+        raise ValueError(f"{key}: {path!r} is not a function")
+    return fn
+
+
 # --------------------------------------------------------------------------------------------- embodiment
 @dataclass
 class BodyPoint:
@@ -331,10 +351,16 @@ class PreprocessConfig:
 class DataConfig:
     """Fields every data source has (``conf/data/<name>.yaml``)."""
 
-    name: str = MISSING  # loader name: npz, keypoints, oakink2, grab, arctic, synthetic
+    name: str = MISSING  # the source's name: npz, keypoints, tracks, oakink2, grab, arctic, synthetic, ...
+    # the loader, ``module.function`` with the signature (cfg) -> list[Sequence] at the source's native rate; a new
+    # source is its YAML in conf/data/ (defaults: [data_schema, _self_], name, this key, its own keys) and that
+    # function, anywhere on the Python path
+    loader: str = MISSING
     path: str | None = None  # file or folder of the source
     sequences: list[str] = field(default_factory=list)  # names or glob patterns within ``path``; empty = all
     preprocess: PreprocessConfig = field(default_factory=PreprocessConfig)
+    # settings of a source that has no schema of its own (free keys, read by its loader)
+    options: dict[str, Any] = field(default_factory=dict)
 
 
 @dataclass
@@ -342,6 +368,7 @@ class NpzDataConfig(DataConfig):
     """Sequences in the project's own ``.npz`` format (a file or a folder of them)."""
 
     name: str = "npz"
+    loader: str = "maniptrans.data.loaders.npz.load_npz"
 
 
 @dataclass
@@ -349,6 +376,7 @@ class KeypointsDataConfig(DataConfig):
     """21-keypoint hand tracks from ``.npy``/``.pkl``/``.npz`` files (no objects)."""
 
     name: str = "keypoints"
+    loader: str = "maniptrans.data.loaders.keypoints.load_keypoints"
     order: KeypointOrder = KeypointOrder.openpose  # mediapipe: the same order; mano: 16 MANO joints + 5 tips
     fps: float = 30.0  # native rate (the files carry none)
     side: Side = Side.right
@@ -362,6 +390,7 @@ class TracksDataConfig(DataConfig):
     """Hand joint tracks plus object poses and meshes, without MANO (``maniptrans.data.loaders.tracks``)."""
 
     name: str = "tracks"
+    loader: str = "maniptrans.data.loaders.tracks.load_tracks"
     order: KeypointOrder = KeypointOrder.openpose  # mediapipe: the same order; mano: 16 MANO joints + 5 tips
     fps: float = 30.0  # native rate, unless the file has an 'fps' key
     up_axis: str = "z"  # the dataset's up axis: z, -z, y, -y, x, -x
@@ -385,6 +414,7 @@ class OakInk2DataConfig(MANODataConfig):
     """OakInk-V2 (``anno_preview/*.pkl``, ``object_preview``, ``program``), 120 Hz."""
 
     name: str = "oakink2"
+    loader: str = "maniptrans.data.loaders.oakink2.load_oakink2"
     use_smplx: bool = False  # SMPL-X hands (as ManipTrans) instead of the MANO fits
 
 
@@ -393,6 +423,7 @@ class GrabDataConfig(MANODataConfig):
     """GRAB (``grab/s<k>/<object>_<intent>_<n>.npz``), 120 Hz."""
 
     name: str = "grab"
+    loader: str = "maniptrans.data.loaders.grab.load_grab"
 
 
 @dataclass
@@ -400,6 +431,7 @@ class ArcticDataConfig(MANODataConfig):
     """ARCTIC (``raw_seqs/s<k>/<obj>_<action>.{mano,object}.npy``), articulated objects."""
 
     name: str = "arctic"
+    loader: str = "maniptrans.data.loaders.arctic.load_arctic"
     fps: float = 30.0
 
 
@@ -408,6 +440,7 @@ class SyntheticDataConfig(DataConfig):
     """Deterministic synthetic data from a seed (``maniptrans.data.synthetic``)."""
 
     name: str = "synthetic"
+    loader: str = "maniptrans.data.synthetic.generate"
     kind: SyntheticKind = SyntheticKind.hand_object
     num_sequences: int = 4
     seconds: float = 2.0
@@ -429,6 +462,9 @@ class StageConfig:
     """Fields every stage has."""
 
     name: str = MISSING
+    # the stage's function, ``module.function`` with the signature (cfg, run_dir) -> result dict; a stage is its
+    # YAML in conf/stage/ (this key plus its own keys) and that function, anywhere on the Python path
+    run: str | None = None
 
 
 @dataclass
@@ -750,6 +786,7 @@ def register_configs() -> None:
     cs.store(group="collector", name="collector_schema", node=CollectorConfig)
     cs.store(group="logger", name="logger_schema", node=LoggerConfig)
     cs.store(group="task", name="task_schema", node=TaskConfig)
+    cs.store(group="data", name="data_schema", node=DataConfig)  # what a new source's YAML builds on
     for name, node in DATA_SCHEMAS.items():
         cs.store(group="data", name=f"{name}_schema", node=node)
     if not OmegaConf.has_resolver("maniptrans_root"):

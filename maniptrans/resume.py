@@ -16,6 +16,8 @@ from omegaconf import DictConfig, OmegaConf
 
 #: keys a resumed run may change: the budget (and the resume request itself)
 RESUMABLE_CHANGES = ("stage.total_frames", "stage.resume")
+#: keys added to every config after runs were made without them (those runs' functions are the same)
+ADDED_KEYS = ("stage.run", "data.loader")
 _OFF = ("", "null", "none", "false")
 
 
@@ -89,7 +91,9 @@ def check_resume_config(run_dir: Path, cfg: DictConfig, allowed: tuple[str, ...]
     diff = [
         f"{k}: {old.get(k, '<absent>')!r} -> {new.get(k, '<absent>')!r}"
         for k in sorted(set(old) | set(new))
-        if k not in allowed and old.get(k, "<absent>") != new.get(k, "<absent>")
+        if k not in allowed
+        and old.get(k, "<absent>") != new.get(k, "<absent>")
+        and not (k in ADDED_KEYS and k not in old)
     ]
     if diff:
         raise ValueError(

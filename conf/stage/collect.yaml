@@ -5,3 +5,5 @@
 defaults:
   - collect_schema
   - _self_
+
+run: maniptrans.app.collect_stage  # the stage: a function (cfg, run_dir) -> result dict

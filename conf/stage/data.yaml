@@ -2,3 +2,5 @@
 defaults:
   - data_schema
   - _self_
+
+run: maniptrans.app.data_stage  # the stage: a function (cfg, run_dir) -> result dict

@@ -19,6 +19,8 @@ defaults:
   - evaluate_schema
   - _self_
 
+run: maniptrans.app.evaluate_stage  # the stage: a function (cfg, run_dir) -> result dict
+
 methods: [retarget_only]
 checkpoints: []
 env:

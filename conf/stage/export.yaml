@@ -14,6 +14,8 @@ defaults:
   - export_schema
   - _self_
 
+run: maniptrans.app.export_stage  # the stage: a function (cfg, run_dir) -> result dict
+
 method: retarget_only
 env:
   task: residual

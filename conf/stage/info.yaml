@@ -2,3 +2,5 @@
 defaults:
   - info_schema
   - _self_
+
+run: maniptrans.app.info_stage  # the stage: a function (cfg, run_dir) -> result dict

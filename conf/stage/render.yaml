@@ -4,3 +4,5 @@
 defaults:
   - render_schema
   - _self_
+
+run: maniptrans.app.render_stage  # the stage: a function (cfg, run_dir) -> result dict

@@ -4,5 +4,7 @@ defaults:
   - /task@env.task: residual  # the MDP: conf/task/residual.yaml
   - _self_
 
+run: maniptrans.app.residual_stage  # the stage: a function (cfg, run_dir) -> result dict
+
 env:
   num_envs: 256

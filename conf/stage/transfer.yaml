@@ -12,6 +12,7 @@ defaults:
   - _self_
 
 name: transfer
+run: maniptrans.app.transfer_stage  # the stage: a function (cfg, run_dir) -> result dict
 sequence: grasp_lift_box
 imitator_ckpt:
   right: ${maniptrans_root:}/embodiments/${embodiment.name}/imitator_right.pt

@@ -21,7 +21,7 @@ import torch
 from omegaconf import OmegaConf
 from tqdm import tqdm
 
-from maniptrans.config import DATA_SCHEMAS, TIPS, ObjectsConfig, SimConfig
+from maniptrans.config import DATA_SCHEMAS, TIPS, DataConfig, ObjectsConfig, SimConfig
 from maniptrans.data.preprocess import add_keypoint_noise
 from maniptrans.data.schema import Sequence
 from maniptrans.embodiments import Embodiment
@@ -192,8 +192,9 @@ def _find_sequence(name: str, pool: dict[str, Sequence], ck: dict, path: Path) -
     from maniptrans.data.loaders import load_data
 
     data = (ck.get("config") or {}).get("data")
-    if data is not None and data.get("name") in DATA_SCHEMAS:
-        for s in load_data(OmegaConf.merge(OmegaConf.structured(DATA_SCHEMAS[data["name"]]), data)):
+    if data is not None and (data.get("name") in DATA_SCHEMAS or data.get("loader")):
+        schema = DATA_SCHEMAS.get(data.get("name"), DataConfig)  # a source of the user's: the common fields
+        for s in load_data(OmegaConf.merge(OmegaConf.structured(schema), data)):
             if s.name == name:
                 return s
     raise ValueError(

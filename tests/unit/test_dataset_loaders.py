@@ -18,7 +18,7 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from maniptrans.config import ArcticDataConfig, GrabDataConfig, OakInk2DataConfig
-from maniptrans.data.loaders import get_loader
+from maniptrans.data.loaders import load_raw
 from maniptrans.data.mano_model import (
     KIND_CHUMPY,
     KIND_NPZ,
@@ -205,7 +205,7 @@ def test_grab_end_to_end(tmp_path, mano_dir, models):
     npz, inp = write_grab(tmp_path, models)
     write_grab(tmp_path, models, name="mug_pass_1", seed=5)
     cfg = GrabDataConfig(path=str(tmp_path / "grab"), sequences=["*drink*"], mano_model_dir=str(mano_dir))
-    seqs = get_loader("grab")(cfg)
+    seqs = load_raw(cfg)
     assert len(seqs) == 1
     seq = seqs[0]
     assert seq.name == "s1/mug_drink_1" and seq.fps == 120.0 and seq.num_frames == 12
@@ -236,18 +236,18 @@ def test_grab_bad_input_names_file_and_key(tmp_path, mano_dir, models):
     npz, _ = write_grab(tmp_path, models, drop=("rhand", "global_orient"))
     cfg = GrabDataConfig(path=str(npz), mano_model_dir=str(mano_dir))
     with pytest.raises(ValueError, match=r"rhand\.params\.global_orient") as e:
-        get_loader("grab")(cfg)
+        load_raw(cfg)
     assert str(npz) in str(e.value)
     npz, _ = write_grab(tmp_path, models, nan=("object", "transl"))
     with pytest.raises(ValueError, match=r"object\.params\.transl.*NaN"):
-        get_loader("grab")(cfg)
+        load_raw(cfg)
 
 
 def test_grab_missing_mano_model(tmp_path, models):
     npz, _ = write_grab(tmp_path, models)
     cfg = GrabDataConfig(path=str(npz), mano_model_dir=str(tmp_path / "nowhere"))
     with pytest.raises(FileNotFoundError, match="MANO_RIGHT"):
-        get_loader("grab")(cfg)
+        load_raw(cfg)
 
 
 # --------------------------------------------------------------------------------------------- OakInk-V2
@@ -309,7 +309,7 @@ def write_oakink2(root, T=10, seed=0, drop_key=None):
 
 def test_oakink2_end_to_end(tmp_path, mano_dir, models):
     pkl, inp = write_oakink2(tmp_path)
-    seq = get_loader("oakink2")(OakInk2DataConfig(path=str(tmp_path), mano_model_dir=str(mano_dir)))[0]
+    seq = load_raw(OakInk2DataConfig(path=str(tmp_path), mano_model_dir=str(mano_dir)))[0]
     assert seq.name == SEQ and seq.fps == 120.0 and seq.num_frames == 10 and seq.description == "pour water"
     assert seq.sides == ["right", "left"]
     assert sorted(seq.object_names) == ["O01", "O03"]  # the two that move; O02 rests
@@ -343,10 +343,10 @@ def test_oakink2_bad_input_and_smplx_route(tmp_path, mano_dir):
     pkl, _ = write_oakink2(tmp_path, drop_key="rh__tsl")
     cfg = OakInk2DataConfig(path=str(tmp_path), mano_model_dir=str(mano_dir))
     with pytest.raises(ValueError, match=r"raw_mano\[103\]\.rh__tsl") as e:
-        get_loader("oakink2")(cfg)
+        load_raw(cfg)
     assert str(pkl) in str(e.value)
     with pytest.raises(NotImplementedError, match="use_smplx"):
-        get_loader("oakink2")(OakInk2DataConfig(path=str(tmp_path), use_smplx=True))
+        load_raw(OakInk2DataConfig(path=str(tmp_path), use_smplx=True))
 
 
 # --------------------------------------------------------------------------------------------- ARCTIC
@@ -383,7 +383,7 @@ def write_arctic(root, models, T=8, seed=0):
 def test_arctic_end_to_end(tmp_path, mano_dir, models):
     path, inp = write_arctic(tmp_path, models)
     cfg = ArcticDataConfig(path=str(tmp_path / "raw_seqs"), mano_model_dir=str(mano_dir), sequences=["box_*"])
-    seq = get_loader("arctic")(cfg)[0]
+    seq = load_raw(cfg)[0]
     assert seq.name == "s01/box_grab_01" and seq.fps == 30.0 and seq.num_frames == 8
     assert seq.sides == ["right", "left"] and seq.object_names == ["box"]
     o, obj = seq.objects["box"], inp["object"]
@@ -418,5 +418,5 @@ def test_arctic_missing_key(tmp_path, mano_dir, models):
     del mano["left"]["pose"]
     np.save(path, mano)
     with pytest.raises(ValueError, match=r"left\.pose") as e:
-        get_loader("arctic")(ArcticDataConfig(path=str(path), mano_model_dir=str(mano_dir)))
+        load_raw(ArcticDataConfig(path=str(path), mano_model_dir=str(mano_dir)))
     assert str(path) in str(e.value)

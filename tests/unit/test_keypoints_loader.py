@@ -6,7 +6,7 @@ import torch
 from omegaconf import OmegaConf
 
 from maniptrans.config import KeypointsDataConfig
-from maniptrans.data.loaders import get_loader, load_data
+from maniptrans.data.loaders import load_data, load_raw
 from maniptrans.data.loaders.keypoints import MANO_TO_OPENPOSE
 
 #: (parent, child) keypoint pairs of the 21-keypoint skeleton
@@ -52,12 +52,12 @@ def test_pkl_list_and_mano_order(tmp_path):
     arr = g.normal(0, 0.05, (40, 21, 3))
     with open(tmp_path / "t.pkl", "wb") as fh:
         pickle.dump(list(arr), fh)
-    a = get_loader("keypoints")(cfg(tmp_path / "t.pkl"))[0]
+    a = load_raw(cfg(tmp_path / "t.pkl"))[0]
     np.save(tmp_path / "m.npy", arr)
-    b = get_loader("keypoints")(cfg(tmp_path / "m.npy", order="mano"))[0]
+    b = load_raw(cfg(tmp_path / "m.npy", order="mano"))[0]
     assert torch.allclose(b.hands["right"].joints, a.hands["right"].joints[:, MANO_TO_OPENPOSE])
     np.savez(tmp_path / "z.npz", joints=arr, other=np.zeros(3))
-    c = get_loader("keypoints")(cfg(tmp_path / "z.npz"))[0]
+    c = load_raw(cfg(tmp_path / "z.npz"))[0]
     assert torch.allclose(c.hands["right"].joints, a.hands["right"].joints)
 
 
@@ -73,24 +73,24 @@ def test_pkl_list_and_mano_order(tmp_path):
 def test_bad_track_files_name_the_file(tmp_path, writer, message):
     writer(tmp_path)
     with pytest.raises(ValueError, match=message) as err:
-        get_loader("keypoints")(cfg(tmp_path))
+        load_raw(cfg(tmp_path))
     assert str(tmp_path / "bad") in str(err.value)
 
 
 def test_missing_key_and_unknown_order(tmp_path):
     np.savez(tmp_path / "k.npz", joints=np.zeros((5, 21, 3)))
     with pytest.raises(ValueError, match="missing key 'kp'"):
-        get_loader("keypoints")(cfg(tmp_path / "k.npz", key="kp"))
+        load_raw(cfg(tmp_path / "k.npz", key="kp"))
     # an unknown order fails when the config is built, with the choices (an Enum field)
     with pytest.raises(ValueError, match=r"Invalid value 'coco', expected one of \[openpose, mediapipe, mano\]"):
-        get_loader("keypoints")(cfg(tmp_path / "k.npz", order="coco"))
+        load_raw(cfg(tmp_path / "k.npz", order="coco"))
 
 
 def test_missing_path_is_clear(tmp_path):
     with pytest.raises(FileNotFoundError, match="does not exist"):
-        get_loader("keypoints")(cfg(tmp_path / "nowhere"))
+        load_raw(cfg(tmp_path / "nowhere"))
     with pytest.raises(FileNotFoundError, match="no .*files in"):
-        get_loader("keypoints")(cfg(tmp_path))
+        load_raw(cfg(tmp_path))
 
 
 def test_degenerate_inputs_are_named(tmp_path, caplog):

@@ -85,8 +85,8 @@ def tasks():
 
 
 # --------------------------------------------------------------------------------------------- building blocks
-def test_loader_is_registered():
-    assert get_loader("synthetic") is generate
+def test_the_synthetic_schema_names_its_loader():
+    assert get_loader(SyntheticDataConfig()) is generate
 
 
 def test_finger_parallel_fk_equals_the_embodiment_fk():

@@ -1,53 +1,47 @@
-"""Data loaders: ``name -> function(cfg) -> list[Sequence]`` at the source's native rate (not preprocessed).
+"""Data loaders: functions ``(cfg) -> list[Sequence]`` at the source's native rate (not preprocessed).
 
-Loaders register with :func:`register_loader`; :func:`load_data` runs the configured loader and the
-preprocessing chain.
+A source's YAML (``conf/data/<name>.yaml``) names its loader in ``loader`` (``module.function``); the built-in
+schemas carry their own. :func:`load_data` runs it and the preprocessing chain.
 """
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Callable
 
 from maniptrans.data.schema import Sequence
 
 Loader = Callable[..., list[Sequence]]
-LOADERS: dict[str, Loader] = {}
-#: modules that register the built-in loaders (imported lazily on first use)
-BUILTIN = {
-    "npz": "maniptrans.data.loaders.npz",
-    "keypoints": "maniptrans.data.loaders.keypoints",
-    "tracks": "maniptrans.data.loaders.tracks",
-    "oakink2": "maniptrans.data.loaders.oakink2",
-    "grab": "maniptrans.data.loaders.grab",
-    "arctic": "maniptrans.data.loaders.arctic",
-    "synthetic": "maniptrans.data.synthetic",
-}
 
 
-def register_loader(name: str) -> Callable[[Loader], Loader]:
-    """Register a loader function under ``name`` (duplicate names raise)."""
+def get_loader(cfg) -> Loader:
+    """The loader function a data config (a node or a schema object) names in ``loader``.
 
-    def deco(fn: Loader) -> Loader:
-        if name in LOADERS and LOADERS[name] is not fn:
-            raise ValueError(f"loader '{name}' is registered twice")
-        LOADERS[name] = fn
-        return fn
+    Raises:
+        ValueError: ``data.loader`` is missing or does not import (the message names the key).
+    """
+    from omegaconf import OmegaConf
 
-    return deco
+    from maniptrans.config import import_target
+
+    if OmegaConf.is_config(cfg):
+        target = None if OmegaConf.is_missing(cfg, "loader") else cfg.get("loader")
+    else:
+        target = getattr(cfg, "loader", None)
+    if not target:
+        raise ValueError(
+            f"data.loader: missing for data '{getattr(cfg, 'name', None)}': its conf/data YAML names the loader "
+            "function as module.function, e.g. loader: maniptrans.data.loaders.npz.load_npz"
+        )
+    return import_target(target, "data.loader")
 
 
-def get_loader(name: str) -> Loader:
-    """The loader registered as ``name`` (importing the built-in module on first use)."""
-    if name not in LOADERS and name in BUILTIN:
-        importlib.import_module(BUILTIN[name])
-    if name not in LOADERS:
-        raise KeyError(f"unknown data loader '{name}'; available: {sorted(set(BUILTIN) | set(LOADERS))}")
-    return LOADERS[name]
+def load_raw(cfg) -> list[Sequence]:
+    """Run the loader ``cfg.loader`` alone: the sequences at the source's native rate, not preprocessed."""
+    return get_loader(cfg)(cfg)
 
 
 def load_data(cfg) -> list[Sequence]:
-    """Run the loader ``cfg.name`` and the preprocessing chain ``cfg.preprocess``.
+    """Run the loader ``cfg.loader`` and the preprocessing chain ``cfg.preprocess``.
 
     Args:
         cfg: a ``DataConfig`` node (``conf/data/<name>.yaml``).
@@ -57,4 +51,4 @@ def load_data(cfg) -> list[Sequence]:
     """
     from maniptrans.data.preprocess import preprocess
 
-    return preprocess(get_loader(cfg.name)(cfg), cfg.preprocess)
+    return preprocess(load_raw(cfg), cfg.preprocess)

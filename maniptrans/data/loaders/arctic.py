@@ -34,7 +34,6 @@ import torch
 import trimesh
 
 from maniptrans.atomic import temp_path
-from maniptrans.data.loaders import register_loader
 from maniptrans.data.loaders.files import find_sequence_files
 from maniptrans.data.mano_model import (
     ManoModel,
@@ -231,7 +230,6 @@ def load_arctic_sequence(
     )
 
 
-@register_loader("arctic")
 def load_arctic(cfg) -> list[Sequence]:
     """Load ARCTIC sequences (``ArcticDataConfig``: ``path``, ``sequences``, ``fps``, ``mano_model_dir``, ...).
 

@@ -32,7 +32,6 @@ import numpy as np
 import torch
 import trimesh
 
-from maniptrans.data.loaders import register_loader
 from maniptrans.data.loaders.files import find_sequence_files
 from maniptrans.data.mano_model import (
     ManoModel,
@@ -225,7 +224,6 @@ def load_grab_sequence(
     )
 
 
-@register_loader("grab")
 def load_grab(cfg) -> list[Sequence]:
     """Load GRAB sequences (``GrabDataConfig``: ``path``, ``sequences``, ``mano_model_dir``, ``object_mesh_dir``).
 

@@ -14,7 +14,6 @@ import numpy as np
 import torch
 
 from maniptrans.config import KeypointsDataConfig
-from maniptrans.data.loaders import register_loader
 from maniptrans.data.loaders.files import select_files
 from maniptrans.data.plausibility import hand_length_problem
 from maniptrans.data.preprocess import make_hand, wrist_frame_from_keypoints
@@ -97,7 +96,6 @@ def track_to_sequence(arr: np.ndarray, cfg: KeypointsDataConfig, name: str, sour
     )
 
 
-@register_loader("keypoints")
 def load_keypoints(cfg: KeypointsDataConfig) -> list[Sequence]:
     """Load every track file under ``cfg.path`` (filtered by ``cfg.sequences``)."""
     files = select_files(cfg.path, cfg.sequences, ("*.npy", "*.npz", "*.pkl"), "data.path")

@@ -32,7 +32,6 @@ from typing import Any
 import numpy as np
 import torch
 
-from maniptrans.data.loaders import register_loader
 from maniptrans.data.loaders.files import find_sequence_files
 from maniptrans.data.mano_model import (
     ManoModel,
@@ -250,7 +249,6 @@ def load_oakink2_sequence(
     return build_sequence(hands, kept, FPS, table_z, name=pkl.stem, source=f"oakink2:{pkl}", description=description)
 
 
-@register_loader("oakink2")
 def load_oakink2(cfg) -> list[Sequence]:
     """Load OakInk-V2 sequences (``OakInk2DataConfig``: ``path``, ``sequences``, ``mano_model_dir``, ...).
 

@@ -31,7 +31,6 @@ import trimesh
 
 from maniptrans.atomic import temp_path
 from maniptrans.config import TracksDataConfig
-from maniptrans.data.loaders import register_loader
 from maniptrans.data.loaders.files import select_files
 from maniptrans.data.loaders.keypoints import ORDERS
 from maniptrans.data.mano_model import RawHand, RawObject, build_sequence, lowest_point, rotate_world, up_rotation
@@ -297,7 +296,6 @@ def _nearest_valid(valid: np.ndarray) -> np.ndarray:
     return idx[np.abs(np.arange(len(valid))[:, None] - idx[None]).argmin(1)]
 
 
-@register_loader("tracks")
 def load_tracks(cfg: TracksDataConfig) -> list[Sequence]:
     """Load every ``.npz`` clip under ``cfg.path`` (filtered by ``cfg.sequences``)."""
     files = select_files(cfg.path, cfg.sequences, ("*.npz",), "data.path")

@@ -26,7 +26,6 @@ from __future__ import annotations
 import torch
 
 from maniptrans.config import TIPS, SyntheticDataConfig
-from maniptrans.data.loaders import register_loader
 from maniptrans.data.preprocess import make_hand, make_object
 from maniptrans.data.schema import Sequence, make_sequence
 from maniptrans.data.synthetic.common import FPS, KINDS, PALM, SHAPES, SIDES, WORKSPACE
@@ -161,7 +160,6 @@ def sequence_generator(seed: int, index: int) -> torch.Generator:
     return torch.Generator().manual_seed((int(seed) * 1_000_003 + int(index)) % (2**63))
 
 
-@register_loader("synthetic")
 def generate(cfg: SyntheticDataConfig) -> list[Sequence]:
     """The ``synthetic`` loader: ``cfg.num_sequences`` sequences of ``cfg.seconds`` at 60 fps from ``cfg.seed``.
 
