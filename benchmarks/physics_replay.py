@@ -34,13 +34,13 @@ class PhysicsRecorder:
     def __enter__(self) -> PhysicsRecorder:
         b = self.backend
         calls = ("step", "reset", "set_gravity", "set_geom_friction", "set_body_wrench")
-        self._orig = {k: getattr(b, k) for k in calls}
+        self._orig = {k: getattr(b, k) for k in calls if hasattr(b, k)}  # a backend may lack the wrench
         batch = b.batch
         self.start = (
             *(getattr(b, k).numpy().copy() for k in ("qpos", "qvel", "ctrl")),
             batch.expand("opt.gravity").copy(),
             batch.expand("geom_friction").copy(),
-            b.xfrc_applied.numpy().copy(),
+            batch.bind("xfrc_applied").copy(),
         )
         orig = self._orig
 
@@ -64,10 +64,11 @@ class PhysicsRecorder:
 
         def set_body_wrench(bodies, wrench):
             orig["set_body_wrench"](bodies, wrench)
-            self.log.append(("wrench", b.xfrc_applied.numpy().copy()))
+            self.log.append(("wrench", batch.bind("xfrc_applied").copy()))
 
         for k, fn in zip(calls, (step, reset, set_gravity, set_geom_friction, set_body_wrench), strict=True):
-            setattr(b, k, fn)
+            if k in self._orig:
+                setattr(b, k, fn)
         return self
 
     def __exit__(self, *exc) -> None:

@@ -52,22 +52,25 @@ def privileged(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
     return _flat(s.dq)
 
 
+def pose_target(ref: tuple[torch.Tensor, ...], sim: tuple[torch.Tensor, ...]) -> torch.Tensor:
+    """A tracked pose's target features ``(..., 23)``: delta pos, ref lin vel, delta lin vel, ref quat, delta quat
+    (``q_ref q^-1``), ref ang vel, delta ang vel.
+
+    Args:
+        ref: the next reference frame's ``(pos (..., 3), lin_vel (..., 3), quat (..., 4), ang_vel (..., 3))``.
+        sim: the simulated body's, in the same order.
+    """
+    (rp, rv, rq, rw), (p, v, q, w) = ref, sim
+    return torch.cat([rp - p, rv, rv - v, rq, quat_mul(rq, quat_conj(q)), rw, rw - w], -1)
+
+
 def hand_target(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
     """Per hand, from the next reference frame: delta wrist pos, wrist lin vel, delta lin vel, wrist quat, delta
     quat, ang vel, delta ang vel, then delta keypoint pos, keypoint vel, delta keypoint vel (3 per tracked point).
     """
-    dq = quat_mul(r["root_quat"], quat_conj(s.root_quat))
-    wrist = torch.cat(
-        [
-            r["root_pos"] - s.root_pos,
-            r["wrist_lin_vel"],
-            r["wrist_lin_vel"] - s.root_lin_vel,
-            r["root_quat"],
-            dq,
-            r["wrist_ang_vel"],
-            r["wrist_ang_vel"] - s.root_ang_vel,
-        ],
-        -1,
+    wrist = pose_target(
+        (r["root_pos"], r["wrist_lin_vel"], r["root_quat"], r["wrist_ang_vel"]),
+        (s.root_pos, s.root_lin_vel, s.root_quat, s.root_ang_vel),
     )  # (N, H, 23)
     pts = torch.cat([r["points"] - s.points, r["points_vel"], r["points_vel"] - s.points_vel], -1)
     return _flat(torch.cat([wrist, pts.flatten(-2)], -1))
@@ -100,20 +103,11 @@ def object_target(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
     """Per object: delta pos, ref lin vel, delta lin vel, ref quat, delta quat, ref ang vel, delta ang vel, BPS;
     per hand: object-to-keypoint-body distances (per object) and the reference fingertip-object distances.
     """
-    dq = quat_mul(r["obj_quat"], quat_conj(s.obj_quat))
-    per_obj = torch.cat(
-        [
-            r["obj_pos"] - s.obj_pos,
-            r["obj_lin_vel"],
-            r["obj_lin_vel"] - s.obj_lin_vel,
-            r["obj_quat"],
-            dq,
-            r["obj_ang_vel"],
-            r["obj_ang_vel"] - s.obj_ang_vel,
-            c.bps[None].expand(s.obj_pos.shape[0], -1, -1),
-        ],
-        -1,
-    )  # (N, K, 23 + 128)
+    pose = pose_target(
+        (r["obj_pos"], r["obj_lin_vel"], r["obj_quat"], r["obj_ang_vel"]),
+        (s.obj_pos, s.obj_lin_vel, s.obj_quat, s.obj_ang_vel),
+    )  # (N, K, 23)
+    per_obj = torch.cat([pose, c.bps[None].expand(s.obj_pos.shape[0], -1, -1)], -1)  # (N, K, 23 + 128)
     dist = (s.points[:, :, None] - s.obj_pos[:, None, :, None]).norm(dim=-1)  # (N, H, K, P)
     per_hand = torch.cat([dist.flatten(-2), r["tip_dist"].clamp(max=1.0)], -1)
     return torch.cat([_flat(per_obj), _flat(per_hand)], -1)
