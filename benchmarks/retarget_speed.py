@@ -20,9 +20,9 @@ from omegaconf import OmegaConf
 
 from maniptrans.config import KeypointsDataConfig
 from maniptrans.data.loaders import load_data
+from maniptrans.data.synthetic.fk_motion import mano_standin
 from maniptrans.embodiments import load_embodiment
 from maniptrans.retarget import RetargetSettings, retarget_keypoints
-from maniptrans.retarget.synthetic import mano_standin
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_TRACK = ROOT.parent / "shared" / "data" / "human" / "dex_retargeting_mediapipe" / "human_joint_right.npy"

@@ -12,6 +12,7 @@ from omegaconf import OmegaConf
 
 from maniptrans.config import KeypointsDataConfig
 from maniptrans.data.loaders import load_data
+from maniptrans.data.synthetic.fk_motion import fk_sequence, mano_standin, random_motion
 from maniptrans.embodiments import load_embodiment
 from maniptrans.geometry import quat_mul, rotvec_to_quat
 from maniptrans.retarget import (
@@ -22,7 +23,6 @@ from maniptrans.retarget import (
     retarget_keypoints,
     retarget_sequence,
 )
-from maniptrans.retarget.synthetic import fk_sequence, mano_standin, random_motion
 
 FAST = RetargetSettings(iterations=60, first_frame_iterations=200, rescue_iterations=60)
 

@@ -1,8 +1,10 @@
-"""Keypoint sequences made by a hand's own forward kinematics (round-trip checks, a MANO stand-in human).
+"""Keypoint sequences made by a robot hand's own forward kinematics (retargeting round trips, a MANO stand-in
+human), on the generator's motion curves.
 
-A smooth random motion (joint angles within limits, root pose) is generated from a few random key poses with
-smooth-step interpolation; the hand's keypoints along it become a one-hand :class:`Sequence` whose wrist pose is
-the one that :meth:`~maniptrans.embodiments.Hand.root_pose_from_wrist` maps back onto the generating root pose.
+A smooth random motion (joint angles within limits, root pose) is made from a few random key poses with the
+generator's minimum-jerk keyframe interpolation (:mod:`maniptrans.data.synthetic.motion`); the hand's keypoints
+along it become a one-hand :class:`Sequence` whose wrist pose is the one that
+:meth:`~maniptrans.embodiments.Hand.root_pose_from_wrist` maps back onto the generating root pose.
 """
 
 from __future__ import annotations
@@ -11,27 +13,9 @@ import torch
 
 from maniptrans.data.preprocess import make_hand, wrist_frame_from_keypoints
 from maniptrans.data.schema import Sequence, make_sequence
+from maniptrans.data.synthetic.motion import interpolate_keyframes, interpolate_poses
 from maniptrans.embodiments import Hand
-from maniptrans.geometry import matrix_to_quat, quat_slerp, quat_to_matrix, rotvec_to_quat
-
-
-def smooth_keys(keys: torch.Tensor, num_frames: int) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-    """Smooth-step interpolation indices between ``K`` key frames over ``num_frames`` frames.
-
-    Args:
-        keys: ``(K, ...)`` key values (only ``K`` is used).
-        num_frames: ``T``.
-
-    Returns:
-        ``(lo (T,), hi (T,), a (T,))``: value_t = (1 - a) keys[lo] + a keys[hi], ``a`` eased with 3a^2 - 2a^3.
-
-    """
-    K = keys.shape[0]
-    u = torch.linspace(0.0, K - 1.0, num_frames, dtype=torch.float64)
-    lo = u.floor().long().clamp(max=max(K - 2, 0))
-    hi = (lo + 1).clamp(max=K - 1)
-    a = (u - lo).clamp(0, 1)
-    return lo, hi, a * a * (3 - 2 * a)
+from maniptrans.geometry import matrix_to_quat, quat_to_matrix, rotvec_to_quat
 
 
 def random_motion(
@@ -44,7 +28,7 @@ def random_motion(
     pos_radius: float = 0.05,
     rot_radius: float = 0.6,
 ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-    """A smooth random motion of ``hand``: key poses drawn uniformly, smooth-step interpolated.
+    """A smooth random motion of ``hand``: key poses drawn uniformly, evenly spaced, minimum-jerk interpolated.
 
     Args:
         hand: the hand whose limits bound the joint angles.
@@ -71,10 +55,10 @@ def random_motion(
     axis = torch.nn.functional.normalize(torch.randn(num_keys, 3, generator=g, dtype=torch.float64), dim=-1)
     angle = rot_radius * torch.rand(num_keys, 1, generator=g, dtype=torch.float64)
     r_keys = rotvec_to_quat(axis * angle)
-    i0, i1, a = smooth_keys(q_keys, num_frames)
-    q = (1 - a[:, None]) * q_keys[i0] + a[:, None] * q_keys[i1]
-    pos = (1 - a[:, None]) * p_keys[i0] + a[:, None] * p_keys[i1]
-    quat = quat_slerp(r_keys[i0], r_keys[i1], a)
+    keys = torch.arange(num_keys, dtype=torch.float64)  # key times, one per unit
+    t = torch.linspace(0.0, num_keys - 1.0, num_frames, dtype=torch.float64)
+    q = interpolate_keyframes(keys, q_keys, t)
+    pos, quat = interpolate_poses(keys, p_keys, r_keys, t)
     return q.float(), pos.float(), quat.float()
 
 
