@@ -17,7 +17,7 @@ single-hand ``grasp_lift_box``; ``bimanual`` (residual) on the bundled two-hand 
 frozen forward is a small share of the update).
 
 Usage: python benchmarks/train_throughput.py [--iterations 4] [--num-envs 128] [--threads 0]
-                                             [--rows imitator,residual,bimanual] [--nets ppo_cpu,ppo]
+                                             [--rows imitator,residual,bimanual] [--nets ppo_cpu,ppo] [--compile]
 """
 
 from __future__ import annotations
@@ -94,6 +94,7 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=0, help="physics and torch threads (0: all cores)")
     ap.add_argument("--rows", default="imitator,residual,bimanual")
     ap.add_argument("--nets", default="ppo_cpu,ppo")
+    ap.add_argument("--compile", action="store_true", help="stage.env.compile=true (compiling is not timed)")
     args = ap.parse_args()
     threads = args.threads or os.cpu_count()
     torch.set_num_threads(threads)
@@ -135,7 +136,7 @@ def main() -> None:
                 else:
                     stage = ResidualStageConfig()
                     stage.env.task = "residual"
-                stage.env.num_envs = args.num_envs
+                stage.env.num_envs, stage.env.compile = args.num_envs, args.compile
                 cfg = OmegaConf.structured(stage)
                 env = TrackingEnv(emb, data[r], cfg.env, sim, sides, inits[r])
                 if r == "imitator":
@@ -144,6 +145,9 @@ def main() -> None:
                 else:
                     policy = build_residual_policy(env, algo.network, {s: imitators[s] for s in sides})
                     meta = {"task": "residual", "embodiment": "inspire", "sides": sides}
+                if args.compile:  # compile the step's terms outside the timing (later runs load Inductor's cache)
+                    with torch.no_grad():
+                        env.rollout(2, policy.actor, break_when_any_done=False)
                 result = run(env, policy, algo, cfg, meta, args.iterations, Path(tmp) / f"{r}_{net}", threads)
                 print(row(r, net, result), flush=True)
                 del env, policy
