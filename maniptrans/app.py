@@ -338,7 +338,7 @@ def run(cfg: DictConfig) -> dict[str, Any]:
     from maniptrans.validation import validate_config
 
     validate_config(cfg)
-    stage = stage_function(cfg.stage)  # a bad stage.run fails before anything is written
+    stage = stage_function(cfg.stage)  # a bad stage.run fails before the run starts (no config saved, no result)
     from maniptrans.sim.mujoco_log import route_mujoco_warnings
 
     route_mujoco_warnings()  # into the run's log
