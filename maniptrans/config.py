@@ -118,23 +118,19 @@ def conf_dir() -> Path:
 
 
 def import_target(path: str, key: str):
-    """The function a config names by its dotted path (``module.function``, as Hydra's ``_target_``).
+    """The function a config names by its dotted path (``module.function``, as Hydra's ``_target_``), through
+    Hydra's own lookup.
 
     Raises:
-        ValueError: the path is empty or does not import; the message names the config ``key``.
+        ValueError: the path does not name an importable callable; the message names the config ``key``.
     """
-    import importlib
+    from hydra.utils import get_method
 
-    module, _, name = str(path or "").rpartition(".")
-    if not module:
-        raise ValueError(f"{key}: expected a function as module.function, got {path!r}")
     try:
-        fn = getattr(importlib.import_module(module), name)
-    except (ImportError, AttributeError) as e:
-        raise ValueError(f"{key}: cannot import {path!r} ({e})") from None
-    if not callable(fn):
-        raise ValueError(f"{key}: {path!r} is not a function")
-    return fn
+        return get_method(str(path))
+    except Exception as e:  # noqa: BLE001 - Hydra raises ImportError or ValueError, with its reason in the text
+        reason = " ".join(line.strip() for line in str(e).splitlines() if line.strip())
+        raise ValueError(f"{key}: cannot import {path!r} ({reason})") from None
 
 
 # --------------------------------------------------------------------------------------------- embodiment

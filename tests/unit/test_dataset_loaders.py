@@ -420,3 +420,19 @@ def test_arctic_missing_key(tmp_path, mano_dir, models):
     with pytest.raises(ValueError, match=r"left\.pose") as e:
         load_raw(ArcticDataConfig(path=str(path), mano_model_dir=str(mano_dir)))
     assert str(path) in str(e.value)
+
+
+def test_a_source_without_a_loader_or_with_a_bad_one_is_refused_naming_the_key():
+    from omegaconf import OmegaConf
+
+    from maniptrans.config import DataConfig
+    from maniptrans.data.loaders import get_loader
+
+    with pytest.raises(ValueError, match=r"^data.loader: missing for data 'mine'"):
+        get_loader(OmegaConf.merge(OmegaConf.structured(DataConfig), {"name": "mine"}))
+    with pytest.raises(ValueError, match=r"^data.loader: cannot import 'maniptrans.data.loaders.npz.load_nzp'"):
+        get_loader(
+            OmegaConf.merge(
+                OmegaConf.structured(DataConfig), {"name": "mine", "loader": "maniptrans.data.loaders.npz.load_nzp"}
+            )
+        )

@@ -23,13 +23,13 @@ def get_loader(cfg) -> Loader:
 
     from maniptrans.config import import_target
 
-    if OmegaConf.is_config(cfg):
-        target = None if OmegaConf.is_missing(cfg, "loader") else cfg.get("loader")
-    else:
-        target = getattr(cfg, "loader", None)
+    def field(key: str):
+        return OmegaConf.select(cfg, key) if OmegaConf.is_config(cfg) else getattr(cfg, key, None)
+
+    target = field("loader")
     if not target:
         raise ValueError(
-            f"data.loader: missing for data '{getattr(cfg, 'name', None)}': its conf/data YAML names the loader "
+            f"data.loader: missing for data '{field('name')}': its conf/data YAML names the loader "
             "function as module.function, e.g. loader: maniptrans.data.loaders.npz.load_npz"
         )
     return import_target(target, "data.loader")
