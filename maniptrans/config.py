@@ -192,6 +192,42 @@ class PDConfig:
 
 
 @dataclass
+class ActuatorConfig:
+    """One drive of the real hand (``actuation.actuators``): the simulated joint it moves and its command units.
+
+    ``command`` is the vendor's command value at the joint's lower and upper limit, mapped linearly between them
+    (RH56: ``[1000, 0]``, open at 1000); empty: commands are the joint angle in radians.
+    """
+
+    name: str = MISSING
+    joint: str = MISSING
+    command: list[float] = field(default_factory=list)
+
+
+@dataclass
+class MimicConfig:
+    """A joint coupled to a drive: ``q = multiplier * q[joint] + offset`` (URDF ``<mimic>``)."""
+
+    joint: str = MISSING
+    multiplier: float = 1.0
+    offset: float = 0.0
+
+
+@dataclass
+class ActuationConfig:
+    """How the real hand drives its simulated joints (``stage=deploy``).
+
+    ``actuators`` lists the real drives in the vendor's command order; ``mimic`` couples the other joints to them
+    (joint name, without the side prefix, -> :class:`MimicConfig`); URDF ``<mimic>`` tags are read too and the YAML
+    wins. Empty (the default): every simulated joint is its own drive, in radians.
+    """
+
+    actuators: list[ActuatorConfig] = field(default_factory=list)
+    mimic: dict[str, MimicConfig] = field(default_factory=dict)
+    command_unit: str = "rad"
+
+
+@dataclass
 class RewardGroupConfig:
     """A tracked keypoint group: reward ``weight * exp(-decay * mean distance)`` and termination threshold.
 
@@ -239,6 +275,7 @@ class EmbodimentConfig:
     contact_bodies: list[str] = MISSING
     reward_groups: dict[str, RewardGroupConfig] = field(default_factory=_default_groups)
     self_collision: bool = False
+    actuation: ActuationConfig = field(default_factory=ActuationConfig)
 
 
 # --------------------------------------------------------------------------------------------- sim
@@ -737,6 +774,41 @@ class RenderStageConfig(StageConfig):
 
 
 @dataclass
+class ArmSideConfig:
+    """Where one arm stands and how its hand is mounted (``stage=deploy``).
+
+    ``base_pos`` (m, world; the table top is z = 0) and ``base_yaw`` (deg about z): null chooses them by a small
+    search for the placement that reaches the most of the rollout. ``mount_pos`` (m) and ``mount_rotation`` place
+    the hand's root in the flange frame; a null rotation points the hand's fingers along the flange's z axis.
+    """
+
+    base_pos: list[float] | None = None
+    base_yaw: float | None = None
+    mount_pos: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    mount_rotation: list[AxisRotation] | None = None
+
+
+@dataclass
+class DeployStageConfig(StageConfig):
+    """Real-robot commands from exported rollouts: the hand's drives fitted, arm trajectories by IK, replayed."""
+
+    rollouts: str = MISSING  # a DexManipNet root, a sequence folder or a rollouts.hdf5
+    sequence: str | None = None  # with a root: one sequence (folder name or id); null: every complete one
+    which: str = "successful"  # successful | failed | all
+    max_rollouts: int = 1  # per sequence, in stored order
+    arm: str = "fr3"  # conf/arm/<name>.yaml
+    rate: float = 50.0  # Hz, the controller rate of the commands and of the replay
+    right: ArmSideConfig = field(default_factory=ArmSideConfig)
+    left: ArmSideConfig = field(default_factory=ArmSideConfig)
+    fit_smoothness: float = 0.1  # weight of the drives' frame-to-frame change in the hand fit
+    fit_iterations: int = 300
+    ik_tolerance: list[float] = field(default_factory=lambda: [0.005, 2.0])  # m, deg: a reachable tick
+    collision_margin: float = 0.01  # m between the arms and from the table
+    video: bool = True
+    output_dir: str | None = None  # default: <run dir>/deploy
+
+
+@dataclass
 class AppConfig:
     """The top-level config (``conf/config.yaml``)."""
 
@@ -778,6 +850,7 @@ def register_configs() -> None:
     cs.store(group="stage", name="render_schema", node=RenderStageConfig)
     cs.store(group="stage", name="export_schema", node=ExportStageConfig)
     cs.store(group="stage", name="evaluate_schema", node=EvaluateStageConfig)
+    cs.store(group="stage", name="deploy_schema", node=DeployStageConfig)
     cs.store(group="algo", name="algo_schema", node=AlgoConfig)
     cs.store(group="collector", name="collector_schema", node=CollectorConfig)
     cs.store(group="logger", name="logger_schema", node=LoggerConfig)

@@ -48,3 +48,22 @@ fingertips:
   pinky: {body: pinky_tip}
 contact_bodies: [thumb_distal, index_intermediate, middle_intermediate, ring_intermediate, pinky_intermediate]
 self_collision: false
+# The real RH56 hand: 6 drives (in its command order), the other 6 joints coupled by the vendor URDF's <mimic>
+# ratios. Commands are 0-1000 with 1000 fully open: the vendor's direction is the inverse of the joint angle's
+# (angle at the lower limit -> 1000, at the upper limit -> 0). Used by stage=deploy.
+actuation:
+  command_unit: rh56 (0-1000, 1000 = open)
+  actuators:
+    - {name: pinky, joint: pinky_proximal_joint, command: [1000, 0]}
+    - {name: ring, joint: ring_proximal_joint, command: [1000, 0]}
+    - {name: middle, joint: middle_proximal_joint, command: [1000, 0]}
+    - {name: index, joint: index_proximal_joint, command: [1000, 0]}
+    - {name: thumb_bend, joint: thumb_proximal_pitch_joint, command: [1000, 0]}
+    - {name: thumb_rotate, joint: thumb_proximal_yaw_joint, command: [1000, 0]}
+  mimic:
+    thumb_intermediate_joint: {joint: thumb_proximal_pitch_joint, multiplier: 1.6}
+    thumb_distal_joint: {joint: thumb_proximal_pitch_joint, multiplier: 2.4}
+    index_intermediate_joint: {joint: index_proximal_joint, multiplier: 1.0}
+    middle_intermediate_joint: {joint: middle_proximal_joint, multiplier: 1.0}
+    ring_intermediate_joint: {joint: ring_proximal_joint, multiplier: 1.0}
+    pinky_intermediate_joint: {joint: pinky_proximal_joint, multiplier: 1.0}

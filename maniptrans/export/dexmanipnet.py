@@ -31,7 +31,13 @@ import h5py
 import numpy as np
 
 from maniptrans.eval.rollout import SIDE_TAGS, HandRollout, ObjectRollout, Rollout
-from maniptrans.export.filtering import check_alpha, low_pass, low_pass_states
+from maniptrans.export.filtering import (
+    check_alpha,
+    invert_low_pass,
+    invert_low_pass_states,
+    low_pass,
+    low_pass_states,
+)
 from maniptrans.export.manifest import (
     FORMAT,
     FORMAT_VERSION,
@@ -485,6 +491,36 @@ def read_file(path: str | Path, which: str = "successful") -> list[StoredRollout
                 stored = StoredRollout(_read_group(g, where), group == GROUPS[0])
                 out.append((int(_attr(g.attrs, "index", where)), stored))
     return [r for _, r in sorted(out, key=lambda x: x[0])]
+
+
+def file_filter_alpha(path: str | Path) -> float | None:
+    """The low-pass ``alpha`` a ``rollouts.hdf5`` was published with, or None for raw rollouts."""
+    with h5py.File(path, "r") as f:
+        if not bool(f.attrs.get("filtered", False)):
+            return None
+        return float(f.attrs["filter_alpha"])
+
+
+def unfiltered(rollout: Rollout, alpha: float | None) -> Rollout:
+    """The raw rollout of one published with :func:`filter_rollout` (``alpha``; None: returned as it is): the
+    filter is inverted on every filtered array (positions exactly, quaternions up to the filter's
+    renormalisation); ``actions`` and the references were never filtered."""
+    if alpha is None:
+        return rollout
+
+    def f(name: str, x: np.ndarray) -> np.ndarray:
+        inv = invert_low_pass_states(x, alpha) if name in _STATE_FIELDS else invert_low_pass(x, alpha)
+        return inv.astype(x.dtype)
+
+    hands = {
+        side: dataclasses.replace(h, **{fld: f(fld, getattr(h, fld)) for fld, _, filt in HAND_ARRAYS.values() if filt})
+        for side, h in rollout.hands.items()
+    }
+    objects = [
+        dataclasses.replace(o, **{fld: f(fld, getattr(o, fld)) for fld, _, filt in OBJECT_ARRAYS.values() if filt})
+        for o in rollout.objects
+    ]
+    return dataclasses.replace(rollout, hands=hands, objects=objects)
 
 
 def read_sequence_info(folder: str | Path) -> dict[str, Any]:

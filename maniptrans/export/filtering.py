@@ -86,3 +86,24 @@ def low_pass_states(state: np.ndarray, alpha: float) -> np.ndarray:
     norm = np.linalg.norm(quat.astype(np.float64), axis=-1, keepdims=True)
     out[..., 3:7] = quat / np.maximum(norm, 1e-12)
     return out
+
+
+def invert_low_pass(y: np.ndarray, alpha: float) -> np.ndarray:
+    """The samples :func:`low_pass` filtered: ``x_0 = y_0``, ``x_t = (y_t - (1 - alpha) y_{t-1}) / alpha``.
+
+    Exact up to the stored precision (float32 storage: errors grow by about ``(2 - alpha) / alpha``).
+    """
+    alpha = check_alpha(alpha)
+    y = np.asarray(y, dtype=np.float64)
+    x = y.copy()
+    x[1:] = (y[1:] - (1.0 - alpha) * y[:-1]) / alpha
+    return x
+
+
+def invert_low_pass_states(state: np.ndarray, alpha: float) -> np.ndarray:
+    """The states ``(T, ..., 13)`` :func:`low_pass_states` filtered, with unit quaternions; the quaternions are
+    recovered up to the filter's renormalisation (a scale close to 1 per frame)."""
+    out = invert_low_pass(state, alpha)
+    quat = invert_low_pass(continuous_quat(np.asarray(state)[..., 3:7]), alpha)
+    out[..., 3:7] = quat / np.maximum(np.linalg.norm(quat, axis=-1, keepdims=True), 1e-12)
+    return out

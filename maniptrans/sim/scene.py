@@ -100,6 +100,27 @@ def _add_hand(spec: mujoco.MjSpec, hand: Hand, side: str, emb: Embodiment, sim: 
     body.add_freejoint(name=f"{prefix}root")
     body.add_site(name=f"{prefix}root_site")
     _add_point_sites(spec, hand, prefix)
+    style_hand(body, side, emb, sim)
+    for k, axis in enumerate("xyz"):
+        for kind, gear in (("force", sim.wrist.force_gear), ("torque", sim.wrist.torque_gear)):
+            g6 = [0.0] * 6
+            g6[k + (0 if kind == "force" else 3)] = gear
+            act = spec.add_actuator(
+                name=f"{prefix}wrist_{kind}_{axis}",
+                trntype=mujoco.mjtTrn.mjTRN_SITE,
+                target=f"{prefix}root_site",
+                refsite=WORLD_SITE,
+                gear=g6,
+            )
+            act.ctrllimited, act.ctrlrange = True, [-sim.wrist_ctrl_limit, sim.wrist_ctrl_limit]
+    for jn in hand.joint_names:
+        act = spec.add_actuator(name=f"{prefix}{jn}", trntype=mujoco.mjtTrn.mjTRN_JOINT, target=f"{prefix}{jn}")
+        act.set_to_position(kp=1.0, kv=0.1, inheritrange=True)
+
+
+def style_hand(body: mujoco.MjsBody, side: str, emb: Embodiment, sim: SimConfig) -> None:
+    """Give an attached hand's subtree the scene's collision bits, friction, contact softness, colour, gravity
+    compensation and joint armature/damping (shared by the training scene and the deployment replay)."""
     bit = HAND_BITS[side]
     affinity = OBJECT_BIT | (TABLE_BIT if sim.hand_table_contact else 0) | (bit if emb.cfg.self_collision else 0)
     for b in [body, *body.find_all(mujoco.mjtObj.mjOBJ_BODY)]:
@@ -117,21 +138,6 @@ def _add_hand(spec: mujoco.MjSpec, hand: Hand, side: str, emb: Embodiment, sim: 
         if j.type != mujoco.mjtJoint.mjJNT_FREE:
             j.armature = emb.cfg.pd.armature
             j.damping = [emb.cfg.pd.joint_damping, 0.0, 0.0]  # MuJoCo 4: (linear, polynomial terms)
-    for k, axis in enumerate("xyz"):
-        for kind, gear in (("force", sim.wrist.force_gear), ("torque", sim.wrist.torque_gear)):
-            g6 = [0.0] * 6
-            g6[k + (0 if kind == "force" else 3)] = gear
-            act = spec.add_actuator(
-                name=f"{prefix}wrist_{kind}_{axis}",
-                trntype=mujoco.mjtTrn.mjTRN_SITE,
-                target=f"{prefix}root_site",
-                refsite=WORLD_SITE,
-                gear=g6,
-            )
-            act.ctrllimited, act.ctrlrange = True, [-sim.wrist_ctrl_limit, sim.wrist_ctrl_limit]
-    for jn in hand.joint_names:
-        act = spec.add_actuator(name=f"{prefix}{jn}", trntype=mujoco.mjtTrn.mjTRN_JOINT, target=f"{prefix}{jn}")
-        act.set_to_position(kp=1.0, kv=0.1, inheritrange=True)
 
 
 def _point_site_names(hand: Hand, prefix: str) -> tuple[list[str], list[str]]:
@@ -151,7 +157,9 @@ def _add_point_sites(spec: mujoco.MjSpec, hand: Hand, prefix: str) -> None:
         spec.body(prefix + names[int(link)]).add_site(name=name, pos=off.double().tolist(), size=[0.002] * 3, group=5)
 
 
-def _add_object(spec: mujoco.MjSpec, obj: RigidObject, pos, quat, sim: SimConfig) -> None:
+def add_object(spec: mujoco.MjSpec, obj: RigidObject, pos, quat, sim: SimConfig) -> None:
+    """A free body for ``obj`` at ``pos`` / ``quat`` (wxyz): one mesh geom per convex part, its mass spread by
+    volume, the object friction and contact softness of ``sim``."""
     body = spec.worldbody.add_body(name=obj.name, pos=list(pos), quat=list(quat))
     body.add_freejoint(name=f"{obj.name}/root")
     volume = sum(abs(h.volume) for h in obj.hulls)
@@ -186,6 +194,33 @@ def _set_contact_softness(geom, sim: SimConfig) -> None:
         geom.solimp = [float(v) for v in sim.contact_solimp]
 
 
+def set_options(spec: mujoco.MjSpec, sim: SimConfig) -> None:
+    """The physics options of ``sim`` (time step, integrator, friction cone, solver) on ``spec``."""
+    spec.option.timestep = sim.timestep
+    spec.option.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{sim.integrator.upper()}")
+    spec.option.cone = getattr(mujoco.mjtCone, f"mjCONE_{sim.cone.upper()}")
+    spec.option.iterations = sim.iterations
+    spec.option.impratio = sim.impratio
+    spec.option.noslip_iterations = sim.noslip_iterations
+    spec.compiler.balanceinertia = True
+
+
+def add_table(spec: mujoco.MjSpec, sim: SimConfig) -> None:
+    """The table: a box of ``sim.table_size`` whose top is z = 0, with the table friction and priority."""
+    tx, ty, tz = sim.table_size
+    spec.worldbody.add_geom(
+        name="table",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[tx / 2, ty / 2, tz / 2],
+        pos=[0, 0, -tz / 2],
+        contype=TABLE_BIT,
+        conaffinity=OBJECT_BIT | RIGHT_BIT | LEFT_BIT,
+        priority=1,
+        friction=[sim.friction.table, 0.005, 0.0001],
+        rgba=[0.55, 0.45, 0.35, 1],
+    )
+
+
 def build_scene(
     embodiment: Embodiment,
     sides: Sequence[str] = ("right",),
@@ -211,28 +246,11 @@ def build_scene(
         raise ValueError(f"a scene holds at most two objects, got {len(objects)}")
     spec = mujoco.MjSpec()
     spec.modelname = f"{embodiment.name}_{'_'.join(sides)}"
-    spec.option.timestep = sim.timestep
-    spec.option.integrator = getattr(mujoco.mjtIntegrator, f"mjINT_{sim.integrator.upper()}")
-    spec.option.cone = getattr(mujoco.mjtCone, f"mjCONE_{sim.cone.upper()}")
-    spec.option.iterations = sim.iterations
-    spec.option.impratio = sim.impratio
-    spec.option.noslip_iterations = sim.noslip_iterations
-    spec.compiler.balanceinertia = True
+    set_options(spec, sim)
     spec.worldbody.add_site(name=WORLD_SITE)
     spec.worldbody.add_light(name="top", pos=[0, 0, 1.5], dir=[0, 0, -1])
     spec.worldbody.add_camera(name="overview", pos=[0.55, -0.55, 0.5], xyaxes=[0.707, 0.707, 0, -0.35, 0.35, 0.87])
-    tx, ty, tz = sim.table_size
-    spec.worldbody.add_geom(
-        name="table",
-        type=mujoco.mjtGeom.mjGEOM_BOX,
-        size=[tx / 2, ty / 2, tz / 2],
-        pos=[0, 0, -tz / 2],
-        contype=TABLE_BIT,
-        conaffinity=OBJECT_BIT | RIGHT_BIT | LEFT_BIT,
-        priority=1,
-        friction=[sim.friction.table, 0.005, 0.0001],
-        rgba=[0.55, 0.45, 0.35, 1],
-    )
+    add_table(spec, sim)
     for side in sides:
         _add_hand(spec, embodiment.hand(side), side, embodiment, sim)
     object_names = [o.name for o in objects]
@@ -243,7 +261,7 @@ def build_scene(
             pos, quat = object_poses[i]
         else:
             pos, quat = (0.0, 0.0, float(-obj.mesh.bounds[0, 2]) + 1e-3), (1.0, 0.0, 0.0, 0.0)
-        _add_object(spec, obj, pos, quat, sim)
+        add_object(spec, obj, pos, quat, sim)
     model = spec.compile()
     scene = Scene(spec, model, {}, {})
     for side in sides:

@@ -1,0 +1,266 @@
+"""Open-loop replay of the exported commands: arms plus coupled hands plus the object, in MuJoCo.
+
+The scene is the training scene's physics (:mod:`maniptrans.sim.scene`: options, table, object hulls, the hands'
+contact settings) with every hand mounted on its arm's flange instead of a floating wrist. The real hand's
+coupling becomes joint equality constraints (``q_j = multiplier * q_drive + offset``), and one position actuator
+per drive carries the stiffness of the joints it moves (the sum of the training scene's gains, weighted by the
+squared ratios), so that the coupled hand is as stiff as the simulated one. Arm joints are joint-impedance
+servos (position and velocity feed-forward, gravity compensated, as on the real controllers), commanded at the
+controller rate and linearly interpolated in between; hand drives hold each command until the next tick.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from maniptrans.config import SimConfig
+from maniptrans.data.objects import RigidObject
+from maniptrans.deploy.arm import ArmConfig, add_arm, arm_joint_names
+from maniptrans.deploy.arm_ik import ArmTrajectory
+from maniptrans.deploy.coupling import Coupling
+from maniptrans.embodiments import Embodiment
+from maniptrans.eval.metrics import quat_angle_deg
+from maniptrans.sim.scene import add_object, add_table, build_scene, set_options, style_hand
+
+ARM_FREQUENCY = 15.0  # Hz, arm joint servo bandwidth (critically damped)
+
+
+@dataclass
+class ReplayScene:
+    """The compiled replay model and where things are in it."""
+
+    model: mujoco.MjModel
+    arm_qpos: dict[str, np.ndarray]  # side -> (n,) qpos addresses of the arm joints
+    arm_pos_act: dict[str, np.ndarray]  # side -> (n,) position actuators
+    arm_vel_act: dict[str, np.ndarray]  # side -> (n,) velocity actuators
+    hand_qpos: dict[str, np.ndarray]  # side -> (n_joints,) qpos addresses of the hand joints
+    drive_act: dict[str, np.ndarray]  # side -> (A,) drive actuators
+    hand_root: dict[str, int]  # side -> body id
+    object_qpos: list[slice] = field(default_factory=list)
+    object_body: list[int] = field(default_factory=list)
+
+
+def build_replay_scene(
+    emb: Embodiment,
+    arms: dict[str, tuple[ArmConfig, object]],
+    couplings: dict[str, Coupling],
+    objects: list[RigidObject],
+    object_poses: list[tuple[np.ndarray, np.ndarray]],
+    sim: SimConfig,
+) -> ReplayScene:
+    """Compose and compile the replay scene (see the module docstring).
+
+    Args:
+        emb: the hand.
+        arms: side -> (arm, :class:`~maniptrans.deploy.arm_ik.Placement`).
+        couplings: side -> the real hand's coupling.
+        objects: the rollout's objects.
+        object_poses: their first poses ``(pos (3,), quat (4,))``.
+        sim: the physics settings of the training scene.
+    """
+    spec = mujoco.MjSpec()
+    spec.compiler.degree = False
+    set_options(spec, sim)
+    spec.worldbody.add_light(name="top", pos=[0, 0, 2.0], dir=[0, 0, -1])
+    add_table(spec, sim)
+    for side, (arm, pl) in arms.items():
+        flange = add_arm(spec, arm, f"{side}/arm/", pl.base_pos, pl.base_quat, collide=False)
+        hand = emb.hand(side)
+        frame = flange.add_frame(pos=list(pl.mount_pos), quat=list(pl.mount_quat))
+        body = frame.attach_body(hand.spec().body(hand.root_body), f"{side}/", "")
+        style_hand(body, side, emb, sim)
+        cpl = couplings[side]
+        for j, name in enumerate(cpl.joint_names):
+            col = int(np.flatnonzero(cpl.matrix[j])[0])
+            driver = cpl.joint_names[cpl.driver_joints[col]]
+            if name != driver:
+                spec.add_equality(
+                    type=mujoco.mjtEq.mjEQ_JOINT,
+                    objtype=mujoco.mjtObj.mjOBJ_JOINT,
+                    name1=f"{side}/{name}",
+                    name2=f"{side}/{driver}",
+                    data=[cpl.offset[j], cpl.matrix[j, col]] + [0.0] * 10,
+                )
+        for k, name in enumerate(cpl.actuator_names):
+            act = spec.add_actuator(
+                name=f"{side}/drive/{name}",
+                trntype=mujoco.mjtTrn.mjTRN_JOINT,
+                target=f"{side}/{cpl.joint_names[cpl.driver_joints[k]]}",
+            )
+            act.set_to_position(kp=1.0, kv=0.1)
+            act.ctrllimited, act.ctrlrange = True, list(cpl.limits[k])
+        for jn in arm_joint_names(arm, f"{side}/arm/"):
+            spec.add_actuator(name=f"{jn}/pos", trntype=mujoco.mjtTrn.mjTRN_JOINT, target=jn).set_to_position(kp=1.0)
+            spec.add_actuator(name=f"{jn}/vel", trntype=mujoco.mjtTrn.mjTRN_JOINT, target=jn).set_to_velocity(kv=1.0)
+    for obj, (pos, quat) in zip(objects, object_poses, strict=True):
+        add_object(spec, obj, np.asarray(pos).tolist(), np.asarray(quat).tolist(), sim)
+    model = spec.compile()
+    scene = ReplayScene(model, {}, {}, {}, {}, {}, {})
+    for side, (arm, _) in arms.items():
+        jn = arm_joint_names(arm, f"{side}/arm/")
+        scene.arm_qpos[side] = np.array([model.joint(j).qposadr[0] for j in jn])
+        scene.arm_pos_act[side] = np.array([model.actuator(f"{j}/pos").id for j in jn])
+        scene.arm_vel_act[side] = np.array([model.actuator(f"{j}/vel").id for j in jn])
+        cpl = couplings[side]
+        scene.hand_qpos[side] = np.array([model.joint(f"{side}/{j}").qposadr[0] for j in cpl.joint_names])
+        scene.drive_act[side] = np.array([model.actuator(f"{side}/drive/{a}").id for a in cpl.actuator_names])
+        scene.hand_root[side] = model.body(f"{side}/{emb.hand(side).root_body}").id
+    for obj in objects:
+        jnt = model.joint(f"{obj.name}/root")
+        scene.object_qpos.append(slice(jnt.qposadr[0], jnt.qposadr[0] + 7))
+        scene.object_body.append(model.body(obj.name).id)
+    _set_gains(scene, emb, list(arms), couplings, sim)
+    return scene
+
+
+def _set_gains(scene: ReplayScene, emb: Embodiment, sides: list[str], couplings: dict[str, Coupling], sim) -> None:
+    """Drive gains from the training scene's joint gains; arm servos critically damped at ``ARM_FREQUENCY``."""
+    m = scene.model
+    train = build_scene(emb, tuple(sides), (), sim)
+    for side in sides:
+        h = train.hands[side]
+        kp_j = train.model.actuator_gainprm[h.joint_actuators, 0]
+        kd_j = -train.model.actuator_biasprm[h.joint_actuators, 2]
+        C = couplings[side].matrix
+        kp, kd = (C**2).T @ kp_j, (C**2).T @ kd_j
+        a = scene.drive_act[side]
+        m.actuator_gainprm[a, 0], m.actuator_biasprm[a, 1], m.actuator_biasprm[a, 2] = kp, -kp, -kd
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    M = np.zeros((m.nv, m.nv))
+    mujoco.mj_fullM(m, d, M)
+    w = 2 * math.pi * ARM_FREQUENCY
+    for side in sides:
+        dofs = [m.jnt_dofadr[m.actuator_trnid[a, 0]] for a in scene.arm_pos_act[side]]
+        inertia = np.diag(M)[dofs]
+        kp, kv = inertia * w**2, 2 * inertia * w
+        m.actuator_gainprm[scene.arm_pos_act[side], 0] = kp
+        m.actuator_biasprm[scene.arm_pos_act[side], 1] = -kp
+        m.actuator_gainprm[scene.arm_vel_act[side], 0] = kv
+        m.actuator_biasprm[scene.arm_vel_act[side], 2] = -kv
+
+
+@dataclass
+class ReplayResult:
+    """What the replay did, at the rollout's frame times.
+
+    Attributes:
+        times: ``(F,)`` s.
+        object_pos: ``(F, O, 3)`` m.
+        object_quat: ``(F, O, 4)`` wxyz.
+        hand_pos: side -> ``(F, 3)`` the hand root (m).
+        hand_quat: side -> ``(F, 4)``.
+        diverged_at: the first frame whose physics went bad (NaN or MuJoCo's bad-state warnings), or None.
+        images: rendered frames (when asked for).
+    """
+
+    times: np.ndarray
+    object_pos: np.ndarray
+    object_quat: np.ndarray
+    hand_pos: dict[str, np.ndarray]
+    hand_quat: dict[str, np.ndarray]
+    diverged_at: int | None
+    images: list[np.ndarray]
+
+
+def replay(
+    scene: ReplayScene,
+    arm_traj: dict[str, ArmTrajectory],
+    drive_times: np.ndarray,
+    drive_angles: dict[str, np.ndarray],
+    hand_joints0: dict[str, np.ndarray],
+    frames: int,
+    fps: float,
+    object_velocities: list[np.ndarray] | None = None,
+    render: tuple[int, int] | None = None,
+    camera_target: np.ndarray | None = None,
+) -> ReplayResult:
+    """Run the replay open loop and record the object and hand poses at every rollout frame.
+
+    The arm's joint references between ticks come from a cubic spline through the ticks (as a robot's trajectory
+    interpolator makes them), with its velocity and, through the arm's joint-space inertia, its acceleration as
+    feed-forward; the arms start on the trajectory at its initial velocity.
+
+    Args:
+        scene: from :func:`build_replay_scene` (objects at their first poses).
+        arm_traj: side -> the arm's joint trajectory (its ``times`` are the controller ticks).
+        drive_times: ``(K,)`` controller ticks (s) of the hand commands.
+        drive_angles: side -> ``(K, A)`` drive angles (rad) at those ticks.
+        hand_joints0: side -> ``(n_joints,)`` the hand's first joint angles.
+        frames: how many rollout frames to record.
+        fps: the rollout's frame rate.
+        object_velocities: per object ``(6,)`` its first linear (world) and angular (world) velocity, or None.
+        render: ``(height, width)`` to render every frame, or None.
+        camera_target: ``(3,)`` where the camera looks (default: the first object).
+    """
+    from scipy.interpolate import CubicSpline
+
+    m = scene.model
+    d = mujoco.MjData(m)
+    sides = list(arm_traj)
+    splines = {s: CubicSpline(arm_traj[s].times, arm_traj[s].q, axis=0) for s in sides}
+    dofs = {s: np.array([m.jnt_dofadr[m.actuator_trnid[a, 0]] for a in scene.arm_pos_act[s]]) for s in sides}
+    for side in sides:
+        d.qpos[scene.arm_qpos[side]] = splines[side](0.0)
+        d.qvel[dofs[side]] = splines[side](0.0, 1)
+        d.qpos[scene.hand_qpos[side]] = hand_joints0[side]
+    for k, v in enumerate(object_velocities or []):
+        adr = m.jnt_dofadr[m.body_jntadr[scene.object_body[k]]]
+        quat = d.qpos[scene.object_qpos[k]][3:7]
+        local, inverse = np.zeros(3), np.zeros(4)
+        mujoco.mju_negQuat(inverse, np.asarray(quat, dtype=np.float64))
+        mujoco.mju_rotVecQuat(local, np.asarray(v[3:6], dtype=np.float64), inverse)  # MuJoCo: body-frame
+        d.qvel[adr : adr + 6] = np.concatenate([v[:3], local])
+    mujoco.mj_forward(m, d)
+    renderer = mujoco.Renderer(m, *render) if render else None
+    cam = mujoco.MjvCamera()
+    target = camera_target if camera_target is not None else (d.xpos[scene.object_body[0]] if scene.object_body else 0)
+    cam.lookat[:] = target
+    cam.distance, cam.azimuth, cam.elevation = 0.9, 150.0, -25.0
+    n_obj = len(scene.object_body)
+    out_pos, out_quat = np.zeros((frames, n_obj, 3)), np.zeros((frames, n_obj, 4))
+    hand_pos = {s: np.zeros((frames, 3)) for s in sides}
+    hand_quat = {s: np.zeros((frames, 4)) for s in sides}
+    images, diverged = [], None
+    M = np.zeros((m.nv, m.nv))
+    t_end = arm_traj[sides[0]].times[-1]
+    t = 0.0
+    for f in range(frames):
+        t_frame = f / fps
+        while t < t_frame - 1e-9 and diverged is None:
+            tc = min(t, t_end)
+            j = int(np.clip(np.searchsorted(drive_times, t, side="right") - 1, 0, len(drive_times) - 1))
+            mujoco.mj_fullM(m, d, M)
+            for side in sides:
+                d.ctrl[scene.arm_pos_act[side]] = splines[side](tc)
+                d.ctrl[scene.arm_vel_act[side]] = splines[side](tc, 1)
+                acc = splines[side](tc, 2) if t < t_end else np.zeros(len(dofs[side]))
+                d.qfrc_applied[dofs[side]] = M[np.ix_(dofs[side], dofs[side])] @ acc
+                d.ctrl[scene.drive_act[side]] = drive_angles[side][j]
+            mujoco.mj_step(m, d)
+            t += m.opt.timestep
+            if not np.isfinite(d.qpos).all() or d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
+                diverged = f
+        for k, b in enumerate(scene.object_body):
+            out_pos[f, k], out_quat[f, k] = d.xpos[b], d.xquat[b]
+        for s in sides:
+            hand_pos[s][f], hand_quat[s][f] = d.xpos[scene.hand_root[s]], d.xquat[scene.hand_root[s]]
+        if renderer is not None:
+            renderer.update_scene(d, cam)
+            images.append(renderer.render().copy())
+    if renderer is not None:
+        renderer.close()
+    return ReplayResult(np.arange(frames) / fps, out_pos, out_quat, hand_pos, hand_quat, diverged, images)
+
+
+def object_errors(
+    pos: np.ndarray, quat: np.ndarray, ref_pos: np.ndarray, ref_quat: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Per-frame object errors ``(F,)``: position (cm, worst object) and rotation (deg, worst object)."""
+    e_t = np.linalg.norm(pos - ref_pos, axis=-1).max(-1) * 100.0
+    e_r = quat_angle_deg(quat, ref_quat).max(-1)
+    return e_t, e_r
