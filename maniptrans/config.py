@@ -804,6 +804,9 @@ class DeployStageConfig(StageConfig):
     fit_iterations: int = 300
     ik_tolerance: list[float] = field(default_factory=lambda: [0.005, 2.0])  # m, deg: a reachable tick
     collision_margin: float = 0.01  # m between the arms and from the table
+    # replay: the arm joints' servo bandwidth (Hz, critically damped); 5 Hz is about the shoulder stiffness of
+    # Franka's joint impedance controller (600 N m/rad)
+    arm_frequency: float = 5.0
     video: bool = True
     output_dir: str | None = None  # default: <run dir>/deploy
 

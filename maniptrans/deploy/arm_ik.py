@@ -132,16 +132,24 @@ def solve_arm_trajectories(
     velocity = {}
     for s in sides:
         velocity.update(dict(zip(joints[s], arm_limits(arms[s][0])[1], strict=True)))
-    limits = [
-        mink.ConfigurationLimit(model),
-        mink.CollisionAvoidanceLimit(
-            model,
-            _collision_pairs(model, arms),
-            minimum_distance_from_collisions=collision_margin,
-            collision_detection_distance=collision_margin + 0.05,
-        ),
-    ]
-    vel_limit = mink.VelocityLimit(model, velocity)
+    pairs = _collision_pairs(model, arms)
+    dt = 1.0 / (rate * substeps)
+
+    def limits(step: float) -> list:
+        # mink 1.3 bounds the QP's displacement by gain * (distance - margin) / dt: a gain scaled by dt makes it
+        # the intended gain * (distance - margin), so that one step closes at most half of the remaining gap
+        return [
+            mink.ConfigurationLimit(model),
+            mink.CollisionAvoidanceLimit(
+                model,
+                pairs,
+                gain=0.5 * step,
+                minimum_distance_from_collisions=collision_margin,
+                collision_detection_distance=collision_margin + 0.05,
+            ),
+        ]
+
+    start_limits, step_limits = limits(0.02), [*limits(dt), mink.VelocityLimit(model, velocity)]
     home = np.zeros(model.nq)
     for s in sides:
         home[qadr[s]] = arms[s][0].home
@@ -161,16 +169,15 @@ def solve_arm_trajectories(
 
     set_targets(0)
     for _ in range(300):  # reach the first target from home, before the clock starts
-        v = mink.solve_ik(cfg, tasks, 0.02, "daqp", damping=1e-3, limits=limits)
+        v = mink.solve_ik(cfg, tasks, 0.02, "daqp", damping=1e-3, limits=start_limits)
         cfg.integrate_inplace(v, 0.02)
     q = np.zeros((len(times), model.nq))
     errs = np.zeros((len(times), len(sides), 2))
-    dt = 1.0 / (rate * substeps)
     for k in range(len(times)):
         set_targets(k)
         if k > 0:
             for _ in range(substeps):
-                v = mink.solve_ik(cfg, tasks, dt, "daqp", damping=1e-3, limits=[*limits, vel_limit])
+                v = mink.solve_ik(cfg, tasks, dt, "daqp", damping=1e-3, limits=step_limits)
                 cfg.integrate_inplace(v, dt)
         q[k] = cfg.q
         for i, s in enumerate(sides):

@@ -5,8 +5,12 @@ contact settings) with every hand mounted on its arm's flange instead of a float
 coupling becomes joint equality constraints (``q_j = multiplier * q_drive + offset``), and one position actuator
 per drive carries the stiffness of the joints it moves (the sum of the training scene's gains, weighted by the
 squared ratios), so that the coupled hand is as stiff as the simulated one. Arm joints are joint-impedance
-servos (position and velocity feed-forward, gravity compensated, as on the real controllers), commanded at the
-controller rate and linearly interpolated in between; hand drives hold each command until the next tick.
+servos (gravity compensated, with velocity and inertia-times-acceleration feed-forward, as on the real
+controllers) of a modest bandwidth (default 5 Hz: about the shoulder stiffness of Franka's joint impedance
+controller, 600 N m/rad): the policy was trained on a compliant, force-driven wrist, and a stiffer arm that
+tracks the same path tighter carries the object worse (measured in the closing note of this stage). Arm
+references between controller ticks come from a cubic spline through them; hand drives hold each command until
+the next tick.
 """
 
 from __future__ import annotations
@@ -25,8 +29,6 @@ from maniptrans.deploy.coupling import Coupling
 from maniptrans.embodiments import Embodiment
 from maniptrans.eval.metrics import quat_angle_deg
 from maniptrans.sim.scene import add_object, add_table, build_scene, set_options, style_hand
-
-ARM_FREQUENCY = 15.0  # Hz, arm joint servo bandwidth (critically damped)
 
 
 @dataclass
@@ -51,6 +53,7 @@ def build_replay_scene(
     objects: list[RigidObject],
     object_poses: list[tuple[np.ndarray, np.ndarray]],
     sim: SimConfig,
+    arm_frequency: float = 5.0,
 ) -> ReplayScene:
     """Compose and compile the replay scene (see the module docstring).
 
@@ -61,6 +64,7 @@ def build_replay_scene(
         objects: the rollout's objects.
         object_poses: their first poses ``(pos (3,), quat (4,))``.
         sim: the physics settings of the training scene.
+        arm_frequency: the arm joints' servo bandwidth (Hz; critically damped from each joint's inertia).
     """
     spec = mujoco.MjSpec()
     spec.compiler.degree = False
@@ -113,12 +117,12 @@ def build_replay_scene(
         jnt = model.joint(f"{obj.name}/root")
         scene.object_qpos.append(slice(jnt.qposadr[0], jnt.qposadr[0] + 7))
         scene.object_body.append(model.body(obj.name).id)
-    _set_gains(scene, emb, list(arms), couplings, sim)
+    _set_gains(scene, emb, list(arms), couplings, sim, arm_frequency)
     return scene
 
 
-def _set_gains(scene: ReplayScene, emb: Embodiment, sides: list[str], couplings: dict[str, Coupling], sim) -> None:
-    """Drive gains from the training scene's joint gains; arm servos critically damped at ``ARM_FREQUENCY``."""
+def _set_gains(scene: ReplayScene, emb: Embodiment, sides, couplings: dict[str, Coupling], sim, frequency) -> None:
+    """Drive gains from the training scene's joint gains; arm servos critically damped at ``frequency`` Hz."""
     m = scene.model
     train = build_scene(emb, tuple(sides), (), sim)
     for side in sides:
@@ -133,7 +137,7 @@ def _set_gains(scene: ReplayScene, emb: Embodiment, sides: list[str], couplings:
     mujoco.mj_forward(m, d)
     M = np.zeros((m.nv, m.nv))
     mujoco.mj_fullM(m, d, M)
-    w = 2 * math.pi * ARM_FREQUENCY
+    w = 2 * math.pi * frequency
     for side in sides:
         dofs = [m.jnt_dofadr[m.actuator_trnid[a, 0]] for a in scene.arm_pos_act[side]]
         inertia = np.diag(M)[dofs]

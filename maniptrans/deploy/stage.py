@@ -175,7 +175,7 @@ def deploy_rollout(
     drive = {s: _at(times, fits[s].angles, ticks) for s in sides}
     objs = rollout_objects(rollout, objects_cfg)
     poses = [(o.state[0, :3], o.state[0, 3:7]) for o in rollout.objects]
-    scene = build_replay_scene(emb, arms, couplings, objs, poses, sim)
+    scene = build_replay_scene(emb, arms, couplings, objs, poses, sim, st.arm_frequency)
     res = replay(
         scene,
         traj,

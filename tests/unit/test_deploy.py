@@ -164,3 +164,41 @@ def test_the_low_pass_filter_of_published_rollouts_inverts_exactly():
     assert np.abs(back[:, :3] - state[:, :3]).max() < 1e-9
     assert np.abs(back[:, 7:] - state[:, 7:]).max() < 1e-9
     assert np.abs(np.abs((back[:, 3:7] * state[:, 3:7]).sum(1)) - 1).max() < 1e-3  # the same rotations
+
+
+def test_ik_keeps_two_arms_apart_and_off_the_table_when_their_hands_cross():
+    arm = load_arm("fr3")
+    down = np.array([0.0, 1.0, 0.0, 0.0])  # flange z pointing down at the table
+    arms = {
+        "right": (arm, Placement(np.array([0.35, -0.5, 0.0]), np.array([0.7071, 0, 0, 0.7071]), np.zeros(3), down)),
+        "left": (arm, Placement(np.array([-0.35, -0.5, 0.0]), np.array([0.7071, 0, 0, 0.7071]), np.zeros(3), down)),
+    }
+    t = np.arange(90) / 60.0
+    s = t / t[-1]
+    quat = np.tile([1.0, 0.0, 0.0, 0.0], (len(t), 1))
+    targets = {  # the hands swap sides at the same height and depth, then dip to 2 cm above the table
+        "right": (t, np.stack([0.2 - 0.45 * s, 0.0 * s, 0.25 - 0.23 * s], 1), quat),
+        "left": (t, np.stack([-0.2 + 0.45 * s, 0.0 * s, 0.25 - 0.23 * s], 1), quat),
+    }
+    margin = 0.01
+    out = solve_arm_trajectories(arms, targets, rate=50.0, collision_margin=margin)
+    m = ik_model(arms)
+    d = mujoco.MjData(m)
+    geoms = {
+        side: [g for g in range(m.ngeom) if m.geom(g).name.startswith(f"{side}/link")] for side in ("right", "left")
+    }
+    table = m.geom("table").id
+    fromto = np.zeros(6)
+    worst_arms, worst_table = np.inf, np.inf
+    for k in range(len(out["right"].times)):
+        for side in ("right", "left"):
+            d.qpos[[m.joint(j).qposadr[0] for j in out[side].joint_names]] = out[side].q[k]
+        mujoco.mj_forward(m, d)
+        for a in geoms["right"]:
+            for b in geoms["left"]:
+                worst_arms = min(worst_arms, mujoco.mj_geomDistance(m, d, a, b, 1.0, fromto))
+        for side in ("right", "left"):
+            for g in geoms[side][2:]:  # the base and first link stand on the table
+                worst_table = min(worst_table, mujoco.mj_geomDistance(m, d, g, table, 1.0, fromto))
+    assert worst_arms > margin - 0.003 and worst_table > margin - 0.003
+    assert not (out["right"].reachable.all() and out["left"].reachable.all())  # the crossing was given up somewhere
