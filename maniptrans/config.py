@@ -569,6 +569,9 @@ class CollectorConfig:
             "auto_register_policy_transforms": False,
         }
     )
+    # collect the next batch in a background thread while PPO updates on this one (a policy lag of one batch;
+    # maniptrans/rl/overlap.py); give the physics and the update one thread each (sim.threads)
+    overlap: bool = False
 
 
 @dataclass
@@ -804,9 +807,11 @@ class DeployStageConfig(StageConfig):
     fit_iterations: int = 300
     ik_tolerance: list[float] = field(default_factory=lambda: [0.005, 2.0])  # m, deg: a reachable tick
     collision_margin: float = 0.01  # m between the arms and from the table
-    # replay: the arm joints' servo bandwidth (Hz, critically damped); 5 Hz is about the shoulder stiffness of
-    # Franka's joint impedance controller (600 N m/rad)
-    arm_frequency: float = 5.0
+    # replay: the arm joints' servo bandwidth (Hz, critically damped from each joint's inertia)
+    arm_frequency: float = 8.0
+    # replay: the arm also pushes with the contact wrench the trained (floating, force-driven) wrist pushed with,
+    # as joint feed-forward torques (from a re-simulation of the rollout from its actions)
+    wrench_feedforward: bool = True
     video: bool = True
     output_dir: str | None = None  # default: <run dir>/deploy
 

@@ -148,6 +148,78 @@ def _set_gains(scene: ReplayScene, emb: Embodiment, sides, couplings: dict[str, 
         m.actuator_biasprm[scene.arm_vel_act[side], 2] = -kv
 
 
+def floating_contact_wrench(
+    emb: Embodiment,
+    rollout,
+    setpoints: dict[str, np.ndarray],
+    objects: list[RigidObject],
+    sim: SimConfig,
+    alpha: float = 0.4,
+) -> tuple[dict[str, np.ndarray], np.ndarray]:
+    """Re-simulate the floating-hand rollout from its actions and record the contact wrench on each hand.
+
+    The training scene (:func:`maniptrans.sim.scene.build_scene`) is started from the rollout's first state and
+    driven exactly as the env drives it: wrist motors by the moving average of the wrist actions, finger actuators
+    by ``setpoints``, ``sim.substeps`` physics steps per frame.
+
+    Returns:
+        ``(wrench, object_pos)``: side -> ``(steps, 6)`` per physics step, the constraint force on the hand's root
+        (world frame: force (N) at the root origin, torque (N m)), i.e. what the objects and the table push it
+        with; and ``(T, O, 3)`` the re-simulated object positions (how closely this reproduces the rollout).
+    """
+    sides = list(rollout.hands)
+    poses = [(o.state[0, :3], o.state[0, 3:7]) for o in rollout.objects]
+    scene = build_scene(emb, tuple(sides), objects, sim, poses)
+    m, d = scene.model, mujoco.MjData(scene.model)
+    for s in sides:
+        h, st = scene.hands[s], rollout.hands[s].state[0]
+        d.qpos[h.qpos_root] = st[:7]
+        d.qpos[h.qpos_joints] = rollout.hands[s].q[0]
+        d.qvel[h.dof_root] = np.concatenate([st[7:10], _to_local(st[3:7], st[10:13])])
+        d.qvel[h.dof_joints] = rollout.hands[s].dq[0]
+    for o in rollout.objects:
+        idx = scene.objects[o.name]
+        d.qpos[idx.qpos] = o.state[0, :7]
+        d.qvel[idx.dof] = np.concatenate([o.state[0, 7:10], _to_local(o.state[0, 3:7], o.state[0, 10:13])])
+    mujoco.mj_forward(m, d)
+    T = len(rollout.actions)
+    wrench = {s: np.zeros(((T - 1) * sim.substeps, 6)) for s in sides}
+    obj_pos = np.zeros((T, len(rollout.objects), 3))
+    obj_pos[0] = [o.state[0, :3] for o in rollout.objects]
+    wrist = {s: np.zeros(6) for s in sides}
+    col, cols = 0, {}
+    for s in sides:
+        cols[s] = col
+        col += 6 + rollout.hands[s].q.shape[1]
+    lim = sim.wrist_ctrl_limit
+    n = 0
+    for t in range(1, T):
+        for s in sides:
+            h = scene.hands[s]
+            a = np.clip(rollout.actions[t, cols[s] : cols[s] + 6].astype(np.float64), -lim, lim)
+            wrist[s] = wrist[s] + alpha * (a - wrist[s])
+            d.ctrl[h.wrist_actuators] = wrist[s]
+            d.ctrl[h.joint_actuators] = setpoints[s][t]
+        for _ in range(sim.substeps):
+            mujoco.mj_step(m, d)
+            for s in sides:
+                h = scene.hands[s]
+                f = d.qfrc_constraint[h.dof_root]
+                rot = d.xmat[h.root_body].reshape(3, 3)
+                wrench[s][n] = np.concatenate([f[:3], rot @ f[3:]])
+            n += 1
+        obj_pos[t] = [d.xpos[scene.objects[o.name].body] for o in rollout.objects]
+    return wrench, obj_pos
+
+
+def _to_local(quat: np.ndarray, w_world: np.ndarray) -> np.ndarray:
+    """A world-frame angular velocity in the body frame of ``quat`` (MuJoCo's free-joint convention)."""
+    local, inverse = np.zeros(3), np.zeros(4)
+    mujoco.mju_negQuat(inverse, np.asarray(quat, dtype=np.float64))
+    mujoco.mju_rotVecQuat(local, np.asarray(w_world, dtype=np.float64), inverse)
+    return local
+
+
 @dataclass
 class ReplayResult:
     """What the replay did, at the rollout's frame times.
@@ -182,6 +254,7 @@ def replay(
     object_velocities: list[np.ndarray] | None = None,
     render: tuple[int, int] | None = None,
     camera_target: np.ndarray | None = None,
+    contact_wrench: dict[str, np.ndarray] | None = None,
 ) -> ReplayResult:
     """Run the replay open loop and record the object and hand poses at every rollout frame.
 
@@ -200,6 +273,9 @@ def replay(
         object_velocities: per object ``(6,)`` its first linear (world) and angular (world) velocity, or None.
         render: ``(height, width)`` to render every frame, or None.
         camera_target: ``(3,)`` where the camera looks (default: the first object).
+        contact_wrench: side -> ``(steps, 6)`` the floating hand's contact wrench per physics step
+            (:func:`floating_contact_wrench`): the arm joints get its opposite as feed-forward torque
+            (``J^T``), so that the arm pushes on the object as the trained wrist did.
     """
     from scipy.interpolate import CubicSpline
 
@@ -215,10 +291,7 @@ def replay(
     for k, v in enumerate(object_velocities or []):
         adr = m.jnt_dofadr[m.body_jntadr[scene.object_body[k]]]
         quat = d.qpos[scene.object_qpos[k]][3:7]
-        local, inverse = np.zeros(3), np.zeros(4)
-        mujoco.mju_negQuat(inverse, np.asarray(quat, dtype=np.float64))
-        mujoco.mju_rotVecQuat(local, np.asarray(v[3:6], dtype=np.float64), inverse)  # MuJoCo: body-frame
-        d.qvel[adr : adr + 6] = np.concatenate([v[:3], local])
+        d.qvel[adr : adr + 6] = np.concatenate([v[:3], _to_local(quat, v[3:6])])
     mujoco.mj_forward(m, d)
     renderer = mujoco.Renderer(m, *render) if render else None
     cam = mujoco.MjvCamera()
@@ -231,8 +304,9 @@ def replay(
     hand_quat = {s: np.zeros((frames, 4)) for s in sides}
     images, diverged = [], None
     M = np.zeros((m.nv, m.nv))
+    jac_p, jac_r = np.zeros((3, m.nv)), np.zeros((3, m.nv))
     t_end = arm_traj[sides[0]].times[-1]
-    t = 0.0
+    t, step = 0.0, 0
     for f in range(frames):
         t_frame = f / fps
         while t < t_frame - 1e-9 and diverged is None:
@@ -244,9 +318,15 @@ def replay(
                 d.ctrl[scene.arm_vel_act[side]] = splines[side](tc, 1)
                 acc = splines[side](tc, 2) if t < t_end else np.zeros(len(dofs[side]))
                 d.qfrc_applied[dofs[side]] = M[np.ix_(dofs[side], dofs[side])] @ acc
+                if contact_wrench is not None and step < len(contact_wrench[side]):
+                    b = scene.hand_root[side]
+                    mujoco.mj_jac(m, d, jac_p, jac_r, d.xpos[b], b)
+                    w = contact_wrench[side][step]
+                    d.qfrc_applied[dofs[side]] -= (jac_p.T @ w[:3] + jac_r.T @ w[3:])[dofs[side]]
                 d.ctrl[scene.drive_act[side]] = drive_angles[side][j]
             mujoco.mj_step(m, d)
             t += m.opt.timestep
+            step += 1
             if not np.isfinite(d.qpos).all() or d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
                 diverged = f
         for k, b in enumerate(scene.object_body):

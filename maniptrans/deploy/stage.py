@@ -32,7 +32,7 @@ from maniptrans.deploy.arm import ArmConfig, arm_limits, load_arm
 from maniptrans.deploy.arm_ik import ArmTrajectory, Placement, solve_arm_trajectories
 from maniptrans.deploy.coupling import Coupling, coupling
 from maniptrans.deploy.hand_fit import HandFit, fit_hand
-from maniptrans.deploy.replay import build_replay_scene, object_errors, replay
+from maniptrans.deploy.replay import build_replay_scene, floating_contact_wrench, object_errors, replay
 from maniptrans.embodiments import Embodiment, Hand
 from maniptrans.eval.metrics import quat_angle_deg
 from maniptrans.eval.rollout import SIDE_TAGS, Rollout
@@ -175,6 +175,9 @@ def deploy_rollout(
     drive = {s: _at(times, fits[s].angles, ticks) for s in sides}
     objs = rollout_objects(rollout, objects_cfg)
     poses = [(o.state[0, :3], o.state[0, 3:7]) for o in rollout.objects]
+    wrench, resim = None, None
+    if st.wrench_feedforward and rollout.actions is not None:
+        wrench, resim = floating_contact_wrench(emb, rollout, setpoints, objs, sim)
     scene = build_replay_scene(emb, arms, couplings, objs, poses, sim, st.arm_frequency)
     res = replay(
         scene,
@@ -186,8 +189,12 @@ def deploy_rollout(
         fps,
         object_velocities=[o.state[0, 7:13] for o in rollout.objects],
         render=(480, 640) if st.video else None,
+        contact_wrench=wrench,
     )
     metrics = _metrics(rollout, fits, traj, res, arm)
+    if resim is not None:  # how exactly the re-simulation that gave the wrench reproduced the rollout
+        sim_pos = np.stack([o.state[:, :3] for o in rollout.objects], 1)
+        metrics["replay"]["resimulation_object_error_cm"] = float(np.linalg.norm(resim - sim_pos, axis=-1).max() * 100)
     out_dir.mkdir(parents=True, exist_ok=True)
     _write_npz(out_dir / "trajectory.npz", ticks, traj, fits, couplings, drive)
     for s in sides:

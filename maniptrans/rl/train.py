@@ -35,6 +35,7 @@ from maniptrans.rl.networks import (
     obs_keys,
 )
 from maniptrans.rl.normalization import RunningNorm
+from maniptrans.rl.overlap import OverlappedCollector
 from maniptrans.rl.ppo import PPO, Timer, stop_early
 from maniptrans.rl.residual import FrozenImitator, GroupBase, ImitatorBase, ResidualPolicyNet, ZeroBase
 
@@ -357,13 +358,17 @@ def train(run: TrainingRun) -> dict[str, Any]:
     remaining = max(stage_cfg.total_frames - ppo.state.frames, 0)
     remaining = -(-remaining // frames_per_batch) * frames_per_batch
     timer: dict[str, float] = {}
-    collector = (
-        hydra.utils.instantiate(collector_cfg.collector)(
-            env, TimedPolicy(policy.actor, timer), frames_per_batch=frames_per_batch, total_frames=remaining
+    overlap = bool(collector_cfg.get("overlap", False))
+
+    def make_collector(actor):
+        return hydra.utils.instantiate(collector_cfg.collector)(
+            env, TimedPolicy(actor, timer), frames_per_batch=frames_per_batch, total_frames=remaining
         )
-        if remaining
-        else []
-    )
+
+    if not remaining:
+        collector = []
+    else:  # overlap: the next batch is collected (one policy update behind) while PPO updates on this one
+        collector = OverlappedCollector(make_collector, policy.actor) if overlap else make_collector(policy.actor)
     # purge_step: TensorBoard drops what a killed run logged after its last checkpoint, so the log stays one line
     writer = SummaryWriter(str(run_dir / "tensorboard"), purge_step=ppo.state.frames + 1 if ppo.state.frames else None)
     payload = lambda: {  # noqa: E731
@@ -404,6 +409,8 @@ def train(run: TrainingRun) -> dict[str, Any]:
         t_phase.lap("collect")
         ppo.prepare(batch)
         stats = ppo.update(batch)
+        if overlap:
+            collector.publish()
         t_phase.lap("update")
         ppo.state.frames += batch.numel()
         nxt = batch["next"]
