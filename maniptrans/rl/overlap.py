@@ -1,8 +1,9 @@
 """Collection overlapped with the PPO update: the collector runs one batch ahead in a background thread.
 
 While PPO updates on batch ``k``, a copy of the actor (the behaviour policy) collects batch ``k + 1`` with the
-weights published after update ``k - 1``: a policy lag of exactly one batch, which PPO's importance ratio
-corrects (each batch stores the log-probabilities of the policy that collected it). The physics
+weights published after update ``k - 1``: a policy lag of one update (none when an update ends before the
+collecting thread has woken), which :meth:`maniptrans.rl.ppo.PPO.update` corrects with ``lagged=True``
+(decoupled PPO; each batch stores the log-probabilities of the policy that collected it). The physics
 (``mujoco.batch``) and the update's tensor kernels release the GIL, so on two cores the two run side by side.
 
 Runs with overlap are not bit-reproducible: the collector's action sampling and the update's minibatch shuffles

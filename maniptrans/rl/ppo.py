@@ -171,10 +171,16 @@ class PPO:
         batch.set("state_value", self.value_norm(batch.get("state_value")))
         return batch
 
-    def update(self, batch: TensorDictBase) -> dict[str, float]:
-        """Epochs of minibatch updates on a prepared batch ``(N, T)``; returns mean losses and the KL."""
+    def update(self, batch: TensorDictBase, lagged: bool = False) -> dict[str, float]:
+        """Epochs of minibatch updates on a prepared batch ``(N, T)``; returns mean losses and the KL.
+
+        ``lagged``: the batch was collected by the policy of one update ago (``collector=overlap``); see
+        :meth:`_decouple`.
+        """
         c = self.cfg
         flat = batch.reshape(-1).select(*self._update_keys(batch), strict=False)  # what the loss reads, only
+        if lagged:
+            self._decouple(flat)
         n = flat.shape[0]
         mb = min(c.minibatch_size, n)
         stats: dict[str, list[float]] = {"loss_objective": [], "loss_critic": [], "loss_bounds": [], "kl": []}
@@ -217,6 +223,27 @@ class PPO:
         out["lr"] = self._current_lr()
         out["skipped_steps"] = self.skipped_steps
         return out
+
+    @torch.no_grad()
+    def _decouple(self, flat: TensorDictBase, max_weight: float = 2.0) -> None:
+        """Decoupled PPO (Hilton et al., 2021) for a batch collected by an older (behaviour) policy.
+
+        The clip and the adaptive-KL schedule are taken around the *proximal* policy, the actor as it is before
+        this update, rather than around the behaviour policy, whose distance from the actor is last update's
+        step and would otherwise be clipped away and read as too large a KL; the advantages are weighted by
+        ``pi_prox(a) / pi_behaviour(a)`` (at most ``max_weight``) for the change of sampling distribution.
+        """
+        tk = self.loss.tensor_keys
+        params = self.actor.get_dist_params(flat.select(*self.obs_keys).clone())
+        loc, scale = params.get("loc"), params.get("scale")
+        logp = torch.distributions.Normal(loc, scale).log_prob(flat.get(tk.action)).sum(-1)
+        old = flat.get(tk.sample_log_prob)
+        weight = torch.exp(logp - old.reshape(logp.shape)).clamp(max=max_weight)
+        adv = flat.get(tk.advantage)
+        flat.set(tk.advantage, adv * weight.reshape(adv.shape))
+        flat.set(tk.sample_log_prob, logp.reshape(old.shape))
+        flat.set("loc", loc)
+        flat.set("scale", scale)
 
     def _update_keys(self, batch: TensorDictBase) -> list:
         """The entries of a batch the minibatch loop reads: the actor's and the critic's inputs, the loss's own

@@ -408,7 +408,7 @@ def train(run: TrainingRun) -> dict[str, Any]:
         total_inference += timer_inf
         t_phase.lap("collect")
         ppo.prepare(batch)
-        stats = ppo.update(batch)
+        stats = ppo.update(batch, lagged=overlap)
         if overlap:
             collector.publish()
         t_phase.lap("update")

@@ -79,3 +79,32 @@ def test_the_loss_hands_over_its_distribution_so_the_actor_runs_once_per_minibat
     with torch.no_grad():
         actor(td)  # outside the context nothing is kept
     assert not capture.armed and captured.output[0] is loc
+
+
+def test_a_lagged_batch_is_clipped_around_the_current_policy_and_reweighted():
+    from types import SimpleNamespace
+
+    from tensordict import TensorDict
+
+    from maniptrans.rl.ppo import PPO
+
+    net, actor, loss = _tiny_actor_and_loss()
+    td = TensorDict({"obs": torch.randn(64, 3)}, [64])
+    with torch.no_grad():
+        actor(td)  # the behaviour policy collects
+    td.set("advantage", torch.ones(64, 1))
+    tk = loss.tensor_keys
+    learner = SimpleNamespace(loss=loss, actor=actor, obs_keys=["obs"])
+    same = td.clone()
+    PPO._decouple(learner, same)  # no lag: nothing changes
+    assert torch.allclose(same[tk.sample_log_prob], td[tk.sample_log_prob], atol=1e-5)
+    assert torch.allclose(same["advantage"], td["advantage"], atol=1e-5)
+    with torch.no_grad():
+        net.lin.weight.add_(0.3)  # one update later
+    lagged = td.clone()
+    PPO._decouple(learner, lagged)
+    current = torch.distributions.Normal(net.lin(td["obs"]), 0.5).log_prob(td["action"]).sum(-1)
+    ratio = torch.exp(current - td[tk.sample_log_prob].reshape(current.shape))
+    assert torch.allclose(lagged[tk.sample_log_prob].reshape(current.shape), current, atol=1e-5)
+    assert torch.allclose(lagged["advantage"].squeeze(-1), ratio.clamp(max=2.0), atol=1e-5)
+    assert torch.allclose(lagged["loc"], net.lin(td["obs"]))  # the KL schedule measures from the current policy
