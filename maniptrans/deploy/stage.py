@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 import logging
 import math
 import os
@@ -26,6 +25,7 @@ from typing import Any
 import numpy as np
 import torch
 from omegaconf import DictConfig
+from tqdm import tqdm
 
 from maniptrans.atomic import temp_path
 from maniptrans.deploy.arm import ArmConfig, arm_limits, load_arm
@@ -65,7 +65,7 @@ def deploy_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     out_root = Path(st.output_dir) if st.output_dir else run_dir / "deploy"
     per_sequence: dict[str, int] = {}
     results = {}
-    for rollout, _ in stored:
+    for rollout, _ in tqdm(stored, desc="deploy", unit="rollout", disable=not cfg.logger.progress):
         if rollout.embodiment != emb.name:
             raise SystemExit(
                 f"{st.rollouts}: rollout '{rollout.sequence}' is of embodiment '{rollout.embodiment}'; "
@@ -148,6 +148,8 @@ def deploy_rollout(
     rollout: Rollout, emb: Embodiment, arm: ArmConfig, st, sim, objects_cfg, out_dir: Path
 ) -> dict[str, Any]:
     """Fit, solve, replay and write one rollout; returns its metrics (also written to ``metrics.json``)."""
+    from maniptrans.export.manifest import atomic_write_json
+    from maniptrans.export.plots import plot_replay_errors
     from maniptrans.export.video import rollout_objects, write_mp4
 
     sides = list(rollout.hands)
@@ -199,11 +201,18 @@ def deploy_rollout(
     _write_npz(out_dir / "trajectory.npz", ticks, traj, fits, couplings, drive)
     for s in sides:
         _write_csv(out_dir / f"trajectory_{s}.csv", ticks, traj[s], couplings[s], drive[s])
-    _plot(out_dir / "errors.png", rollout, fits, traj, res)
+    plot_replay_errors(
+        out_dir / "errors.png",
+        res.times,
+        np.array(metrics["per_frame"]["replay_E_t_cm"]),
+        np.array(metrics["per_frame"]["floating_E_t_cm"]),
+        {SIDE_TAGS[s]: (t.times, t.pos_error, t.rot_error) for s, t in traj.items()},
+        {SIDE_TAGS[s]: f.tip_error.mean(-1) for s, f in fits.items()},
+    )
     if res.images:
         write_mp4(res.images, out_dir / "replay.mp4", fps)
         metrics["video"] = str(out_dir / "replay.mp4")
-    _write_json(out_dir / "metrics.json", metrics)
+    atomic_write_json(out_dir / "metrics.json", metrics)
     return metrics
 
 
@@ -292,12 +301,6 @@ def _metrics(rollout: Rollout, fits, traj: dict[str, ArmTrajectory], res, arm: A
     }
 
 
-def _write_json(path: Path, data: dict) -> None:
-    tmp = temp_path(path)
-    tmp.write_text(json.dumps(data, indent=1))
-    tmp.replace(path)
-
-
 def _write_npz(path: Path, ticks, traj, fits, couplings, drive) -> None:
     arrays: dict[str, Any] = {"times": ticks}
     for s, t in traj.items():
@@ -335,31 +338,3 @@ def _write_csv(path: Path, ticks, t: ArmTrajectory, c: Coupling, angles: np.ndar
     tmp = temp_path(path)
     tmp.write_text(buf.getvalue())
     tmp.replace(path)
-
-
-def _plot(path: Path, rollout, fits, traj, res) -> None:
-    from maniptrans.export.plots import _pyplot, _save
-
-    plt = _pyplot()
-    fig, ax = plt.subplots(1, 3, figsize=(13, 3.6))
-    ref_pos = np.stack([o.ref_pos for o in rollout.objects], 1)
-    ref_quat = np.stack([o.ref_quat for o in rollout.objects], 1)
-    sim_pos = np.stack([o.state[:, :3] for o in rollout.objects], 1)
-    sim_quat = np.stack([o.state[:, 3:7] for o in rollout.objects], 1)
-    e_t, _ = object_errors(res.object_pos, res.object_quat, ref_pos, ref_quat)
-    f_t, _ = object_errors(sim_pos, sim_quat, ref_pos, ref_quat)
-    ax[0].plot(res.times, e_t, label="arm + coupled hand replay")
-    ax[0].plot(res.times, f_t, label="floating-hand rollout")
-    ax[0].set(title="object position error", xlabel="s", ylabel="cm")
-    ax[0].legend()
-    for s, t in traj.items():
-        ax[1].plot(t.times, t.pos_error * 1000, label=f"{SIDE_TAGS[s]} position (mm)")
-        ax[1].plot(t.times, t.rot_error, "--", label=f"{SIDE_TAGS[s]} rotation (deg)")
-    ax[1].set(title="arm IK error (hand root)", xlabel="s")
-    ax[1].legend()
-    for s, f in fits.items():
-        ax[2].plot(res.times[: len(f.tip_error)], f.tip_error.mean(-1) * 1000, label=SIDE_TAGS[s])
-    ax[2].set(title="coupled-hand fit, mean fingertip error", xlabel="s", ylabel="mm")
-    ax[2].legend()
-    fig.tight_layout()
-    _save(fig, path)

@@ -304,3 +304,40 @@ def plot_success_by_category(
     ax.set_title("success rate by category (Table 1 criteria)", fontsize=10)
     fig.tight_layout()
     return _save(fig, path)
+
+
+def plot_replay_errors(
+    path: str | Path,
+    times: np.ndarray,
+    replay_e_t: np.ndarray,
+    floating_e_t: np.ndarray,
+    ik: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]],
+    fit: dict[str, np.ndarray],
+) -> Path:
+    """``stage=deploy``'s per-frame errors as one PNG of three panels.
+
+    Args:
+        path: the PNG.
+        times: ``(T,)`` s of the rollout frames.
+        replay_e_t: ``(T,)`` object position error (cm) of the arm replay.
+        floating_e_t: ``(T,)`` the same of the floating-hand rollout.
+        ik: side tag -> ``(ticks (K,) s, position error (K,) m, rotation error (K,) deg)`` of the arm IK.
+        fit: side tag -> ``(T,)`` mean fingertip error (m) of the coupled-hand fit.
+    """
+    plt = _pyplot()
+    fig, ax = plt.subplots(1, 3, figsize=(13, 3.6))
+    ax[0].plot(times, replay_e_t, label="arm + coupled hand replay")
+    ax[0].plot(times, floating_e_t, label="floating-hand rollout")
+    ax[0].set(title="object position error", xlabel="s", ylabel="cm")
+    ax[0].legend()
+    for tag, (ticks, pos, rot) in ik.items():
+        ax[1].plot(ticks, pos * 1000, label=f"{tag} position (mm)")
+        ax[1].plot(ticks, rot, "--", label=f"{tag} rotation (deg)")
+    ax[1].set(title="arm IK error (hand root)", xlabel="s")
+    ax[1].legend()
+    for tag, err in fit.items():
+        ax[2].plot(times[: len(err)], err * 1000, label=tag)
+    ax[2].set(title="coupled-hand fit, mean fingertip error", xlabel="s", ylabel="mm")
+    ax[2].legend()
+    fig.tight_layout()
+    return _save(fig, path)
