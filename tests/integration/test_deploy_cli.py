@@ -39,7 +39,8 @@ def _export(tmp_path, hand: str):
     return out
 
 
-@pytest.mark.parametrize(("hand", "drives", "unit"), [("inspire", 6, "rh56"), ("allegro", 16, "rad")])
+# an uncoupled hand (Allegro) through the same code: tests/unit/test_deploy.py
+@pytest.mark.parametrize(("hand", "drives", "unit"), [("inspire", 6, "rh56")])
 def test_deploy_writes_arm_and_hand_trajectories_within_limits(tmp_path, exports, hand, drives, unit):
     rollouts = exports(hand)
     run_dir = tmp_path / "deploy"
