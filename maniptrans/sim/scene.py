@@ -162,6 +162,33 @@ def add_object(spec: mujoco.MjSpec, obj: RigidObject, pos, quat, sim: SimConfig)
     volume, the object friction and contact softness of ``sim``."""
     body = spec.worldbody.add_body(name=obj.name, pos=list(pos), quat=list(quat))
     body.add_freejoint(name=f"{obj.name}/root")
+    _add_hulls(spec, body, obj, sim)
+
+
+def add_articulated_object(
+    spec: mujoco.MjSpec, obj, pos, quat, sim: SimConfig, damping: float = 0.0, frictionloss: float = 0.0
+) -> None:
+    """An :class:`~maniptrans.data.articulated.ArticulatedObject`: a free base body ``<name>`` at ``pos`` /
+    ``quat`` and its part ``<name>/part`` on a hinge or slide joint ``<name>/joint`` (axis, limits, ``damping``
+    and dry ``frictionloss`` in N m or N), each with its own convex parts and mass."""
+    body = spec.worldbody.add_body(name=obj.name, pos=list(pos), quat=list(quat))
+    body.add_freejoint(name=f"{obj.name}/root")
+    _add_hulls(spec, body, obj.base, sim)
+    part = body.add_body(name=obj.part.name, pos=[float(v) for v in obj.anchor])
+    unit = 180.0 / math.pi if spec.compiler.degree and obj.joint == "hinge" else 1.0
+    part.add_joint(
+        name=f"{obj.name}/joint",
+        type=mujoco.mjtJoint.mjJNT_HINGE if obj.joint == "hinge" else mujoco.mjtJoint.mjJNT_SLIDE,
+        axis=[float(v) for v in obj.axis],
+        range=[obj.range[0] * unit, obj.range[1] * unit],
+        limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+        damping=[damping, 0.0, 0.0],
+        frictionloss=frictionloss,
+    )
+    _add_hulls(spec, part, obj.part, sim)
+
+
+def _add_hulls(spec: mujoco.MjSpec, body: mujoco.MjsBody, obj: RigidObject, sim: SimConfig) -> None:
     volume = sum(abs(h.volume) for h in obj.hulls)
     for i, hull in enumerate(obj.hulls):
         mesh_name = f"{obj.name}/hull{i}"
