@@ -159,10 +159,13 @@ def filter_rollout(rollout: Rollout, alpha: float) -> Rollout:
     reference array. The input is not modified.
     """
     alpha = check_alpha(alpha)
+    return _map_filtered(
+        rollout, lambda name, x: low_pass_states(x, alpha) if name in _STATE_FIELDS else low_pass(x, alpha)
+    )
 
-    def f(name: str, x: np.ndarray) -> np.ndarray:
-        return low_pass_states(x, alpha) if name in _STATE_FIELDS else low_pass(x, alpha)
 
+def _map_filtered(rollout: Rollout, f) -> Rollout:
+    """A copy of ``rollout`` with ``f(field, array)`` applied to every array the export filters."""
     hands = {
         side: dataclasses.replace(h, **{fld: f(fld, getattr(h, fld)) for fld, _, filt in HAND_ARRAYS.values() if filt})
         for side, h in rollout.hands.items()
@@ -512,15 +515,7 @@ def unfiltered(rollout: Rollout, alpha: float | None) -> Rollout:
         inv = invert_low_pass_states(x, alpha) if name in _STATE_FIELDS else invert_low_pass(x, alpha)
         return inv.astype(x.dtype)
 
-    hands = {
-        side: dataclasses.replace(h, **{fld: f(fld, getattr(h, fld)) for fld, _, filt in HAND_ARRAYS.values() if filt})
-        for side, h in rollout.hands.items()
-    }
-    objects = [
-        dataclasses.replace(o, **{fld: f(fld, getattr(o, fld)) for fld, _, filt in OBJECT_ARRAYS.values() if filt})
-        for o in rollout.objects
-    ]
-    return dataclasses.replace(rollout, hands=hands, objects=objects)
+    return _map_filtered(rollout, f)
 
 
 def read_sequence_info(folder: str | Path) -> dict[str, Any]:
