@@ -28,7 +28,7 @@ from maniptrans.deploy.arm_ik import ArmTrajectory
 from maniptrans.deploy.coupling import Coupling
 from maniptrans.embodiments import Embodiment
 from maniptrans.eval.metrics import quat_angle_deg
-from maniptrans.sim.scene import add_object, add_table, build_scene, set_options, style_hand
+from maniptrans.sim.scene import Scene, add_object, add_table, set_options, style_hand
 
 
 @dataclass
@@ -53,7 +53,8 @@ def build_replay_scene(
     objects: list[RigidObject],
     object_poses: list[tuple[np.ndarray, np.ndarray]],
     sim: SimConfig,
-    arm_frequency: float = 5.0,
+    training_scene: Scene,
+    arm_frequency: float = 8.0,
 ) -> ReplayScene:
     """Compose and compile the replay scene (see the module docstring).
 
@@ -64,6 +65,8 @@ def build_replay_scene(
         objects: the rollout's objects.
         object_poses: their first poses ``(pos (3,), quat (4,))``.
         sim: the physics settings of the training scene.
+        training_scene: the floating-hand training scene of these hands (:func:`maniptrans.sim.scene.build_scene`),
+            whose finger gains the drives take.
         arm_frequency: the arm joints' servo bandwidth (Hz; critically damped from each joint's inertia).
     """
     spec = mujoco.MjSpec()
@@ -117,14 +120,13 @@ def build_replay_scene(
         jnt = model.joint(f"{obj.name}/root")
         scene.object_qpos.append(slice(jnt.qposadr[0], jnt.qposadr[0] + 7))
         scene.object_body.append(model.body(obj.name).id)
-    _set_gains(scene, emb, list(arms), couplings, sim, arm_frequency)
+    _set_gains(scene, training_scene, list(arms), couplings, arm_frequency)
     return scene
 
 
-def _set_gains(scene: ReplayScene, emb: Embodiment, sides, couplings: dict[str, Coupling], sim, frequency) -> None:
+def _set_gains(scene: ReplayScene, train: Scene, sides, couplings: dict[str, Coupling], frequency: float) -> None:
     """Drive gains from the training scene's joint gains; arm servos critically damped at ``frequency`` Hz."""
     m = scene.model
-    train = build_scene(emb, tuple(sides), (), sim)
     for side in sides:
         h = train.hands[side]
         kp_j = train.model.actuator_gainprm[h.joint_actuators, 0]
@@ -149,18 +151,13 @@ def _set_gains(scene: ReplayScene, emb: Embodiment, sides, couplings: dict[str, 
 
 
 def floating_contact_wrench(
-    emb: Embodiment,
-    rollout,
-    setpoints: dict[str, np.ndarray],
-    objects: list[RigidObject],
-    sim: SimConfig,
-    alpha: float = 0.4,
+    scene: Scene, rollout, setpoints: dict[str, np.ndarray], sim: SimConfig, alpha: float
 ) -> tuple[dict[str, np.ndarray], np.ndarray]:
     """Re-simulate the floating-hand rollout from its actions and record the contact wrench on each hand.
 
-    The training scene (:func:`maniptrans.sim.scene.build_scene`) is started from the rollout's first state and
-    driven exactly as the env drives it: wrist motors by the moving average of the wrist actions, finger actuators
-    by ``setpoints``, ``sim.substeps`` physics steps per frame.
+    ``scene``, the training scene of the rollout's hands and objects (:func:`maniptrans.sim.scene.build_scene`), is
+    started from the rollout's first state and driven as the env drives it: wrist motors by the moving average
+    (``alpha``) of the wrist actions, finger actuators by ``setpoints``, ``sim.substeps`` physics steps per frame.
 
     Returns:
         ``(wrench, object_pos)``: side -> ``(steps, 6)`` per physics step, the constraint force on the hand's root
@@ -168,8 +165,6 @@ def floating_contact_wrench(
         with; and ``(T, O, 3)`` the re-simulated object positions (how closely this reproduces the rollout).
     """
     sides = list(rollout.hands)
-    poses = [(o.state[0, :3], o.state[0, 3:7]) for o in rollout.objects]
-    scene = build_scene(emb, tuple(sides), objects, sim, poses)
     m, d = scene.model, mujoco.MjData(scene.model)
     for s in sides:
         h, st = scene.hands[s], rollout.hands[s].state[0]

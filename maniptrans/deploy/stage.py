@@ -34,11 +34,15 @@ from maniptrans.deploy.coupling import Coupling, coupling
 from maniptrans.deploy.hand_fit import HandFit, fit_hand
 from maniptrans.deploy.replay import build_replay_scene, floating_contact_wrench, object_errors, replay
 from maniptrans.embodiments import Embodiment, Hand
+from maniptrans.envs.config import EnvConfig
 from maniptrans.eval.metrics import quat_angle_deg
 from maniptrans.eval.rollout import SIDE_TAGS, Rollout
 from maniptrans.geometry import axis_rotations_matrix, matrix_to_quat
+from maniptrans.sim.scene import build_scene
 
 log = logging.getLogger(__name__)
+#: the env's moving average of joint targets and wrist commands (the rollouts do not record it)
+ACTION_ALPHA = EnvConfig.action_alpha
 
 
 def deploy_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
@@ -156,7 +160,7 @@ def deploy_rollout(
     fps, T = rollout.fps, len(next(iter(rollout.hands.values())).q)
     times = np.arange(T) / fps
     couplings: dict[str, Coupling] = {s: coupling(emb.hand(s)) for s in sides}
-    setpoints = pd_targets(rollout, emb)
+    setpoints = pd_targets(rollout, emb, ACTION_ALPHA)
     if setpoints is None:
         log.warning("%s: no actions stored; fitting the measured joints (they do not squeeze)", rollout.sequence)
         setpoints = {s: rollout.hands[s].q for s in sides}
@@ -177,10 +181,11 @@ def deploy_rollout(
     drive = {s: _at(times, fits[s].angles, ticks) for s in sides}
     objs = rollout_objects(rollout, objects_cfg)
     poses = [(o.state[0, :3], o.state[0, 3:7]) for o in rollout.objects]
+    training_scene = build_scene(emb, tuple(sides), objs, sim, poses)
     wrench, resim = None, None
     if st.wrench_feedforward and rollout.actions is not None:
-        wrench, resim = floating_contact_wrench(emb, rollout, setpoints, objs, sim)
-    scene = build_replay_scene(emb, arms, couplings, objs, poses, sim, st.arm_frequency)
+        wrench, resim = floating_contact_wrench(training_scene, rollout, setpoints, sim, ACTION_ALPHA)
+    scene = build_replay_scene(emb, arms, couplings, objs, poses, sim, training_scene, st.arm_frequency)
     res = replay(
         scene,
         traj,
@@ -216,7 +221,7 @@ def deploy_rollout(
     return metrics
 
 
-def pd_targets(rollout: Rollout, emb: Embodiment, alpha: float = 0.4) -> dict[str, np.ndarray] | None:
+def pd_targets(rollout: Rollout, emb: Embodiment, alpha: float) -> dict[str, np.ndarray] | None:
     """The finger PD setpoints ``(T, n)`` per side that produced the rollout, rebuilt from its actions.
 
     The env maps each joint action to ``lower + (a + 1) / 2 (upper - lower)`` and moves the setpoint there by a
