@@ -15,6 +15,7 @@ articulated-object repositories publish) and :func:`from_meshes` (the generator'
 
 from __future__ import annotations
 
+import json
 import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
@@ -23,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from maniptrans.data.objects import RigidObject, load_mesh, make_mesh
+from maniptrans.data.objects import RigidObject, load_mesh, make_mesh, object_mesh
 
 #: ARCTIC rotates an object's top part about the object frame's -z axis through its origin
 ARCTIC_AXIS = np.array([0.0, 0.0, -1.0])
@@ -201,3 +202,111 @@ def from_urdf(path: str | Path, name: str = "object", **objects_cfg) -> Articula
     part_mesh = _link_mesh(links[child], path.parent, str(path))
     part_mesh.apply_transform(T)  # into the base frame at joint value 0
     return from_meshes(name, base_mesh, part_mesh, kind, axis, T[:3, 3], rng, **objects_cfg)
+
+
+# --------------------------------------------------------------------------------------------- in a sequence
+JOINT_KEYS = ("type", "axis", "anchor", "range")
+
+
+def joint_json(
+    joint: str,
+    axis,
+    anchor,
+    range: tuple[float, float],
+    part_mass: float = float("nan"),
+    part_pos=(0.0, 0.0, 0.0),
+) -> str:
+    """The ``ObjectTrajectory.joint`` string of an articulated object.
+
+    Args:
+        joint: ``"hinge"`` or ``"slide"``.
+        axis: ``(3,)`` joint axis in the base frame.
+        anchor: ``(3,)`` a point on the axis, base frame (m).
+        range: joint limits (rad or m).
+        part_mass: the part's mass (kg); NaN: from the density.
+        part_pos: ``(3,)`` where the part mesh file's origin sits in the base frame at joint value 0 (m): 0 for a
+            mesh exported in the base frame (ARCTIC's ``top.obj``), the part's centre for a primitive.
+    """
+    return json.dumps(
+        {
+            "type": joint,
+            "axis": [float(v) for v in axis],
+            "anchor": [float(v) for v in anchor],
+            "range": [float(range[0]), float(range[1])],
+            "part_mass": None if not math.isfinite(part_mass) else float(part_mass),
+            "part_pos": [float(v) for v in part_pos],
+        }
+    )
+
+
+def parse_joint(text: str, where: str = "object") -> dict:
+    """The fields of a :func:`joint_json` string, checked.
+
+    Raises:
+        ValueError: not JSON, or a key missing or malformed (the message names ``where`` and the key).
+    """
+    try:
+        spec = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{where}: key 'joint' is not JSON ({e}); expected {{type, axis, anchor, range}}") from None
+    if not isinstance(spec, dict):
+        raise ValueError(f"{where}: key 'joint' must be a JSON object, got {text!r}")
+    missing = [k for k in JOINT_KEYS if k not in spec]
+    if missing:
+        raise ValueError(f"{where}: key 'joint' lacks {missing} (expected {list(JOINT_KEYS)})")
+    for key, n in (("axis", 3), ("anchor", 3), ("range", 2), ("part_pos", 3)):
+        value = spec.get(key, [0.0, 0.0, 0.0])
+        if not isinstance(value, list) or len(value) != n:
+            raise ValueError(f"{where}: key 'joint.{key}' must be a list of {n} numbers, got {value!r}")
+    if spec["type"] not in ("hinge", "slide"):
+        raise ValueError(f"{where}: key 'joint.type' is {spec['type']!r}, expected 'hinge' or 'slide'")
+    mass = spec.get("part_mass")
+    spec["part_mass"] = float("nan") if mass is None else float(mass)
+    spec.setdefault("part_pos", [0.0, 0.0, 0.0])
+    return spec
+
+
+def part_mesh_in_base(traj) -> trimesh.Trimesh:
+    """An articulated :class:`~maniptrans.data.schema.ObjectTrajectory`'s part mesh in the base frame at joint
+    value 0 (m)."""
+    spec = parse_joint(traj.joint, f"object '{traj.name}'")
+    mesh = object_mesh(traj.part_mesh_path).copy()
+    mesh.apply_translation(spec["part_pos"])
+    return mesh
+
+
+def articulated_object_of(traj, **objects_cfg) -> ArticulatedObject:
+    """The :class:`ArticulatedObject` of an articulated ``ObjectTrajectory`` (its base mesh and mass, its part mesh
+    and :func:`joint_json` joint); ``objects_cfg``: :meth:`RigidObject.from_mesh`'s settings."""
+    spec = parse_joint(traj.joint, f"object '{traj.name}'")
+    return from_meshes(
+        traj.name,
+        object_mesh(traj.mesh_path),
+        part_mesh_in_base(traj),
+        spec["type"],
+        spec["axis"],
+        spec["anchor"],
+        tuple(spec["range"]),
+        (traj.mass, spec["part_mass"]),
+        **objects_cfg,
+    )
+
+
+def part_poses(traj) -> tuple[np.ndarray, np.ndarray]:
+    """World poses ``(pos (T, 3), rot (T, 3, 3))`` of an articulated trajectory's part frame (see the module
+    docstring) at each frame's base pose and joint value."""
+    from maniptrans.geometry import quat_to_matrix
+
+    spec = parse_joint(traj.joint, f"object '{traj.name}'")
+    base_pos = traj.pos.double().numpy()
+    base_rot = quat_to_matrix(traj.quat.double()).numpy()
+    q = traj.articulation.double().numpy() if traj.articulation is not None else np.zeros(len(base_pos))
+    axis, anchor = np.asarray(spec["axis"], dtype=np.float64), np.asarray(spec["anchor"], dtype=np.float64)
+    axis = axis / np.linalg.norm(axis)
+    pos = base_pos + np.einsum("tij,j->ti", base_rot, anchor)
+    if spec["type"] == "hinge":
+        rot = np.einsum("tij,tjk->tik", base_rot, np.stack([_axis_angle(axis, float(v)) for v in q]))
+    else:
+        pos = pos + np.einsum("tij,tj->ti", base_rot, q[:, None] * axis)
+        rot = base_rot
+    return pos, rot

@@ -633,6 +633,8 @@ class RawObject:
         rot: ``(T, 3, 3)`` object-to-world rotations.
         mesh_path: mesh in the object frame (m).
         articulation: ``(T,)`` rad or None.
+        part_mesh_path: an articulated object's part mesh (base frame at joint value 0, m), else empty.
+        joint: its joint (:func:`maniptrans.data.articulated.joint_json`), else empty.
     """
 
     name: str
@@ -640,6 +642,8 @@ class RawObject:
     rot: np.ndarray
     mesh_path: str
     articulation: np.ndarray | None = None
+    part_mesh_path: str = ""
+    joint: str = ""
 
 
 def rotate_world(W: np.ndarray, hands: list[RawHand], objects: list[RawObject]) -> None:
@@ -676,6 +680,8 @@ def build_sequence(hands: list[RawHand], objects: list[RawObject], fps: float, t
             mesh_path=o.mesh_path,
             name=o.name,
             articulation=None if o.articulation is None else t(o.articulation),
+            part_mesh_path=o.part_mesh_path,
+            joint=o.joint,
         )
         for o in objects
     }

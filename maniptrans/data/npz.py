@@ -10,11 +10,13 @@ import numpy as np
 import torch
 
 from maniptrans.atomic import temp_path
+from maniptrans.data.articulated import parse_joint
 from maniptrans.data.objects import PRIMITIVE_PREFIX
 from maniptrans.data.schema import NUM_KEYPOINTS, HandTrajectory, ObjectTrajectory, Sequence, make_sequence
 
 FORMAT = "maniptrans-sequence"
-VERSION = 1
+#: 2 adds articulated objects (``objects.<name>.part_mesh_path`` and ``.joint``); version 1 files read unchanged
+VERSION = 2
 HAND_FIELDS = {
     "wrist_pos": (3,),
     "wrist_quat": (4,),
@@ -62,6 +64,9 @@ def save_sequence(seq: Sequence, path: str | Path) -> Path:
                 arrays[f"objects.{name}.{f}"] = getattr(o, f).numpy()
         arrays[f"objects.{name}.mesh_path"] = np.array(o.mesh_path)
         arrays[f"objects.{name}.mass"] = np.array(float(o.mass))
+        if o.articulated:
+            arrays[f"objects.{name}.part_mesh_path"] = np.array(o.part_mesh_path)
+            arrays[f"objects.{name}.joint"] = np.array(o.joint)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = temp_path(path)
     with open(tmp, "wb") as fh:
@@ -124,11 +129,27 @@ def load_sequence(path: str | Path, resolve_paths: bool = True) -> Sequence:
         fields = {f: tensor(f"objects.{name}.{f}", shape) for f, shape in OBJECT_FIELDS.items()}
         for f, shape in OPTIONAL_OBJECT_FIELDS.items():
             fields[f] = tensor(f"objects.{name}.{f}", shape) if f"objects.{name}.{f}" in data else None
-        mesh = str(get(f"objects.{name}.mesh_path"))
-        if resolve_paths and mesh and not mesh.startswith(PRIMITIVE_PREFIX) and not Path(mesh).is_absolute():
-            mesh = str((path.parent / mesh).resolve())
+        mesh = _resolve(str(get(f"objects.{name}.mesh_path")), path, resolve_paths)
+        part_mesh, joint = "", ""
+        if f"objects.{name}.part_mesh_path" in data:
+            part_mesh = _resolve(str(get(f"objects.{name}.part_mesh_path")), path, resolve_paths)
+            joint = str(get(f"objects.{name}.joint"))
+            try:
+                parse_joint(joint, f"{path}: object '{name}'")
+            except ValueError as e:
+                raise SequenceFormatError(str(e)) from None
+            if fields["articulation"] is None:
+                raise SequenceFormatError(
+                    f"{path}: articulated object '{name}' has no key 'objects.{name}.articulation' (T,)"
+                )
         objects[name] = ObjectTrajectory(
-            **fields, mesh_path=mesh, mass=float(get(f"objects.{name}.mass")), name=name, batch_size=[T]
+            **fields,
+            mesh_path=mesh,
+            mass=float(get(f"objects.{name}.mass")),
+            name=name,
+            part_mesh_path=part_mesh,
+            joint=joint,
+            batch_size=[T],
         )
     try:
         return make_sequence(
@@ -141,6 +162,13 @@ def load_sequence(path: str | Path, resolve_paths: bool = True) -> Sequence:
         )
     except ValueError as e:
         raise SequenceFormatError(f"{path}: {e}") from None
+
+
+def _resolve(mesh: str, path: Path, resolve_paths: bool) -> str:
+    """A mesh reference made absolute relative to the sequence file's folder (primitives and absolute paths kept)."""
+    if resolve_paths and mesh and not mesh.startswith(PRIMITIVE_PREFIX) and not Path(mesh).is_absolute():
+        return str((path.parent / mesh).resolve())
+    return mesh
 
 
 def sequence_bytes(seq: Sequence) -> bytes:

@@ -9,6 +9,7 @@ from __future__ import annotations
 import logging
 import math
 
+import numpy as np
 import torch
 
 from maniptrans.config import TIPS
@@ -115,8 +116,11 @@ def make_object(
     mass: float = float("nan"),
     articulation: torch.Tensor | None = None,
     window: int = 3,
+    part_mesh_path: str = "",
+    joint: str = "",
 ) -> ObjectTrajectory:
-    """Build an :class:`ObjectTrajectory` from poses ``(T, 3)``/``(T, 4)`` (and an optional ``(T,)`` angle)."""
+    """Build an :class:`ObjectTrajectory` from poses ``(T, 3)``/``(T, 4)`` (and an optional ``(T,)`` joint value,
+    with the articulated object's ``part_mesh_path`` and ``joint``)."""
     pos, quat = pos.float(), continuous_quats(quat.float())
     art = None if articulation is None else articulation.float()
     return ObjectTrajectory(
@@ -129,6 +133,8 @@ def make_object(
         mesh_path=mesh_path,
         mass=float(mass),
         name=name,
+        part_mesh_path=part_mesh_path,
+        joint=joint,
         batch_size=[pos.shape[0]],
     )
 
@@ -217,6 +223,8 @@ def resample(seq: Sequence, fps: float = 60.0, window: int = 3) -> Sequence:
             o.mass,
             None if o.articulation is None else lerp(o.articulation),
             window,
+            o.part_mesh_path,
+            o.joint,
         )
     return make_sequence(hands, objects, name=seq.name, fps=fps, source=seq.source, description=seq.description)
 
@@ -267,6 +275,8 @@ def mirror(seq: Sequence) -> Sequence:
             mesh_path=o.mesh_path,
             mass=o.mass,
             name=o.name,
+            part_mesh_path=o.part_mesh_path,
+            joint=o.joint,
             batch_size=o.batch_size,
         )
     tag, suffix = " [mirrored]", "_mirrored"
@@ -317,10 +327,19 @@ def tip_object_distances(seq: Sequence, meshes: dict[str, object]) -> Sequence:
         best = torch.full(tips.shape[:2], math.inf)
         for name in seq.object_names:
             o = seq.objects[name]
-            R = quat_to_matrix(o.quat)  # (T, 3, 3)
-            local = torch.einsum("tji,tkj->tki", R, tips - o.pos[:, None])  # R^T (p - pos)
-            d = signed_distance(meshes[name], local.reshape(-1, 3).double().numpy())
-            best = torch.minimum(best, torch.as_tensor(d, dtype=torch.float32).reshape(best.shape))
+            frames = [(o.pos, quat_to_matrix(o.quat), meshes[name])]  # (T, 3), (T, 3, 3), mesh in that frame
+            if o.articulated:  # the part at each frame's joint value: a finger on a lid touches the object
+                from maniptrans.data.articulated import parse_joint, part_mesh_in_base, part_poses
+
+                pos, rot = part_poses(o)
+                part = part_mesh_in_base(o)
+                part.apply_translation(-np.asarray(parse_joint(o.joint, name)["anchor"]))
+                frames.append((torch.as_tensor(pos), torch.as_tensor(rot), part))
+            for pos, R, mesh in frames:
+                R, pos = R.to(tips.dtype), pos.to(tips.dtype)
+                local = torch.einsum("tji,tkj->tki", R, tips - pos[:, None])  # R^T (p - pos)
+                d = signed_distance(mesh, local.reshape(-1, 3).double().numpy())
+                best = torch.minimum(best, torch.as_tensor(d, dtype=torch.float32).reshape(best.shape))
         h.tip_object_dist = best
     return seq
 

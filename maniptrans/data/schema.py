@@ -52,9 +52,14 @@ class ObjectTrajectory:
         ang_vel: ``(T, 3)`` rad/s.
         articulation: ``(T,)`` articulation angle (rad, ARCTIC) or None.
         articulation_vel: ``(T,)`` rad/s or None.
-        mesh_path: the object mesh in its own frame (m); relative paths are relative to the sequence file.
-        mass: kg; ``nan`` means "from density" (200 kg/m^3, at most 0.5 kg).
+        mesh_path: the object mesh in its own frame (m); relative paths are relative to the sequence file. For an
+            articulated object, the base's.
+        mass: kg; ``nan`` means "from density" (200 kg/m^3, at most 0.5 kg). For an articulated object, the base's.
         name: object id.
+        part_mesh_path: an articulated object's moving part (m, in the base frame at joint value 0 once shifted
+            by the joint's ``part_pos``); empty for a rigid object.
+        joint: an articulated object's joint as JSON (:func:`maniptrans.data.articulated.joint_json`: type, axis,
+            anchor, range, part mass and placement); empty for a rigid object.
     """
 
     pos: torch.Tensor
@@ -66,6 +71,13 @@ class ObjectTrajectory:
     mesh_path: str = ""
     mass: float = float("nan")
     name: str = "object"
+    part_mesh_path: str = ""
+    joint: str = ""
+
+    @property
+    def articulated(self) -> bool:
+        """A base and a moving part (``part_mesh_path`` and ``joint`` set; ``articulation`` is its joint value)."""
+        return bool(self.part_mesh_path)
 
 
 @tensorclass

@@ -412,6 +412,44 @@ def test_arctic_end_to_end(tmp_path, mano_dir, models):
         np.testing.assert_allclose(rotmat(h.wrist_quat), Rotation.from_rotvec(p["rot"]).as_matrix(), atol=1e-5)
 
 
+def test_an_arctic_template_with_top_and_bottom_loads_as_an_articulated_object(tmp_path, mano_dir, models):
+    """Issue #16: the angle and both part meshes (base = bottom, part = top on ARCTIC's hinge), and fingertip
+    distances to the lid at each frame's angle; the npz keeps it all."""
+    from maniptrans.data.articulated import articulated_object_of, parse_joint
+    from maniptrans.data.npz import load_sequence, save_sequence
+    from maniptrans.data.preprocess import tip_object_distances
+
+    path, inp = write_arctic(tmp_path, models)
+    tmpl = tmp_path / "meta" / "object_vtemplates" / "box"
+    save_mesh(tmpl / "bottom.obj", box([100.0, 80.0, 50.0], center=(0.0, 0.0, 25.0)))
+    save_mesh(tmpl / "top.obj", box([100.0, 80.0, 10.0], center=(0.0, 0.0, 55.0)))
+    cfg = ArcticDataConfig(path=str(tmp_path / "raw_seqs"), mano_model_dir=str(mano_dir))
+    o = load_raw(cfg)[0].objects["box"]
+    assert o.articulated
+    np.testing.assert_allclose(o.articulation.numpy(), inp["object"][:, 0], atol=1e-6)
+    base = trimesh.load(o.mesh_path, process=False, force="mesh")
+    top = trimesh.load(o.part_mesh_path, process=False, force="mesh")
+    np.testing.assert_allclose(base.bounds, [[-0.05, -0.04, 0.0], [0.05, 0.04, 0.05]], atol=1e-9)  # metres
+    np.testing.assert_allclose(top.bounds, [[-0.05, -0.04, 0.05], [0.05, 0.04, 0.06]], atol=1e-9)
+    spec = parse_joint(o.joint)
+    assert spec["type"] == "hinge" and spec["axis"] == [0.0, 0.0, -1.0] and spec["anchor"] == [0.0, 0.0, 0.0]
+    obj = articulated_object_of(o, max_hulls=2)
+    assert obj.joint == "hinge" and len(obj.base.hulls) >= 1 and len(obj.part.hulls) >= 1
+    # a fingertip placed on the rotated lid's corner at every frame is on the object's surface there
+    seq = load_raw(cfg)[0]
+    R = rotmat(seq.objects["box"].quat)
+    corner_local = np.array([0.05, 0.04, 0.06])
+    a = seq.objects["box"].articulation.numpy()
+    hinge = Rotation.from_rotvec(-a[:, None] * np.array([[0.0, 0.0, 1.0]])).as_matrix()
+    corner = np.einsum("tij,tj->ti", R, hinge @ corner_local) + seq.objects["box"].pos.numpy()
+    seq.hands["right"].joints[:, 4] = torch.as_tensor(corner, dtype=torch.float32)
+    d = tip_object_distances(seq, {"box": base}).hands["right"].tip_object_dist[:, 0]
+    assert d.abs().max() < 1e-4, d
+    back = load_sequence(save_sequence(seq, tmp_path / "art.npz"))
+    assert back.objects["box"].joint == o.joint and back.objects["box"].part_mesh_path == o.part_mesh_path
+    np.testing.assert_array_equal(back.objects["box"].articulation.numpy(), o.articulation.numpy())
+
+
 def test_arctic_missing_key(tmp_path, mano_dir, models):
     path, inp = write_arctic(tmp_path, models)
     mano = inp["mano"]

@@ -14,6 +14,8 @@ Conventions applied here:
 - Object: ``x_world = R(rot) x + trans / 1000``; the articulation angle is kept as is (ARCTIC rotates the top part
   by it about the object's -z axis). The template is in mm: a copy scaled to metres (``mesh.obj``, and
   ``top.obj``/``bottom.obj`` when present) is written to ``<cache>/arctic_m/<object>-<hash>/`` and referenced.
+  With both parts the object is articulated: ``bottom.obj`` is the base, ``top.obj`` the part on a hinge about
+  the object's -z axis through its origin (range +-pi), driven by the angle; without them, ``mesh.obj`` is rigid.
 - Rate: ARCTIC stores no rate in ``raw_seqs``; ``data.fps`` (30) is used.
 - World: ARCTIC is z-up (MoSh++/Vicon, like GRAB); the up axis is confirmed from the SMPL-X body of
   ``.smplx.npy`` (its +y is up) when the file is there, and rotated to +z if it differs.
@@ -26,6 +28,7 @@ from __future__ import annotations
 import hashlib
 import json
 import logging
+import math
 import re
 from pathlib import Path
 
@@ -34,6 +37,7 @@ import torch
 import trimesh
 
 from maniptrans.atomic import temp_path
+from maniptrans.data.articulated import joint_json
 from maniptrans.data.loaders.files import find_sequence_files
 from maniptrans.data.mano_model import (
     ManoModel,
@@ -196,13 +200,19 @@ def load_arctic_sequence(
 
     obj_name = stem.split("_")[0]
     template = find_object_template(obj_name, mano_npy, object_mesh_dir)
+    whole = metre_copy(template)
+    parts = {f: whole.with_name(f) for f in ("bottom.obj", "top.obj")}
+    articulated = all(p.is_file() for p in parts.values())
     objects = [
         RawObject(
             obj_name,
             pos=obj[:, 4:7] * MM,
             rot=rotvec_matrix(obj[:, 1:4]),
-            mesh_path=str(metre_copy(template)),
+            # with both parts: the base (bottom) and the top on ARCTIC's hinge; else one rigid body at each angle
+            mesh_path=str(parts["bottom.obj"] if articulated else whole),
             articulation=obj[:, 0].copy(),
+            part_mesh_path=str(parts["top.obj"]) if articulated else "",
+            joint=joint_json("hinge", ARTICULATION_AXIS, (0.0, 0.0, 0.0), (-math.pi, math.pi)) if articulated else "",
         )
     ]
 
