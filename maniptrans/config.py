@@ -310,6 +310,14 @@ class WristConfig:
 
 
 @dataclass
+class ArticulationConfig:
+    """The joint of an articulated object (a lid's hinge, a drawer's slide); its limits come from the object."""
+
+    damping: float = 0.02  # N m s/rad (hinge) or N s/m (slide)
+    frictionloss: float = 0.01  # dry friction, N m or N: a lid left open stays open
+
+
+@dataclass
 class SimConfig:
     """Physics settings shared by every backend."""
 
@@ -335,6 +343,7 @@ class SimConfig:
     max_hull_vertices: int = 64
     friction: FrictionConfig = field(default_factory=FrictionConfig)
     wrist: WristConfig = field(default_factory=WristConfig)
+    articulation: ArticulationConfig = field(default_factory=ArticulationConfig)
     wrist_ctrl_limit: float = 3.0  # wrist commands (imitator + residual may sum past 1)
 
 

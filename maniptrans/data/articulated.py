@@ -62,6 +62,15 @@ class ArticulatedObject:
         return base_pos + base_rot @ (self.anchor + q * self.axis), base_rot
 
 
+def whole_mesh(obj) -> trimesh.Trimesh:
+    """A rigid object's mesh, or an articulated one's base and part together at joint value 0 (base frame)."""
+    if not isinstance(obj, ArticulatedObject):
+        return obj.mesh
+    part = obj.part.mesh.copy()
+    part.apply_translation(obj.anchor)
+    return trimesh.util.concatenate([obj.base.mesh, part])
+
+
 def _axis_angle(axis: np.ndarray, angle: float) -> np.ndarray:
     """Rotation matrix ``(3, 3)`` of ``angle`` (rad) about the unit ``axis``."""
     x, y, z = np.asarray(axis, dtype=np.float64) / np.linalg.norm(axis)

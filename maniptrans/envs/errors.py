@@ -56,3 +56,8 @@ def object_angles(s: SimState, ref: dict) -> torch.Tensor:
 def contact_magnitudes(s: SimState) -> torch.Tensor:
     """``(N, H, 5)`` magnitude (N) of the net contact force on each contact body."""
     return _memo(s, None, "contact", lambda: s.contact_force.norm(dim=-1))
+
+
+def articulation_errors(s: SimState, ref: dict) -> torch.Tensor:
+    """``(N, A)`` absolute joint error of each articulated object's part (rad for a hinge, m for a slide)."""
+    return _memo(s, ref, "articulation", lambda: (s.art_q - ref["art_q"]).abs())

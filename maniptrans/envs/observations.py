@@ -113,6 +113,11 @@ def object_target(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
     return torch.cat([_flat(per_obj), _flat(per_hand)], -1)
 
 
+def articulation(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
+    """Per articulated object: joint value, velocity, and the next reference frame's minus them (4 each)."""
+    return torch.cat([s.art_q, s.art_dq, r["art_q"] - s.art_q, r["art_dq"] - s.art_dq], -1)
+
+
 def retarget_action(
     s: SimState, r: dict, c: ObsContext, gains: tuple[float, float, float, float] = RETARGET_WRIST_GAINS
 ) -> torch.Tensor:

@@ -50,6 +50,8 @@ FRAME_FIELDS = (
     "q",
 )
 OBJECT_FIELDS = ("obj_pos", "obj_quat", "obj_lin_vel", "obj_ang_vel")
+#: per articulated object (A of them): its joint value (rad or m) and velocity
+ARTICULATION_FIELDS = ("art_q", "art_dq")
 _TABLE_SOURCE = {"q": "init_q"}
 
 
@@ -127,6 +129,27 @@ class ReferenceBank:
                 [torch.stack([_pad(getattr(seq.objects[o], field), T) for o in objects], 1) for seq in sequences]
             ).to(device)
 
+        #: the objects with a part on a joint (the first sequence's; all must agree), in object order
+        self.articulated = [o for o in objects if sequences[0].objects[o].articulated]
+        for seq in sequences:
+            if [o for o in objects if seq.objects[o].articulated] != self.articulated:
+                raise ValueError(
+                    f"sequences in one environment must share their objects: '{seq.name}' and "
+                    f"'{sequences[0].name}' differ in which objects are articulated"
+                )
+
+        def stack_art(field: str) -> torch.Tensor | None:
+            if not self.articulated:
+                return None
+            return torch.stack(
+                [
+                    torch.stack([_pad(getattr(seq.objects[o], field), T) for o in self.articulated], 1)
+                    for seq in sequences
+                ]
+            ).to(device)
+
+        self.art_q = stack_art("articulation")  # (S, T, A) or None
+        self.art_dq = stack_art("articulation_vel")
         self.obj_pos = stack_obj("pos")  # (S, T, K, 3) or None
         self.obj_quat = stack_obj("quat")
         self.obj_lin_vel = stack_obj("lin_vel")
@@ -145,6 +168,7 @@ class ReferenceBank:
         """Pack every tracked field into one ``(S T, D)`` table of ``TERM_DTYPE``: a lookup is then one gather."""
         S, T = self.wrist_pos.shape[:2]
         fields = FRAME_FIELDS + (OBJECT_FIELDS if self.obj_pos is not None else ())
+        fields += ARTICULATION_FIELDS if self.art_q is not None else ()
         parts, col = [], 0
         for name in fields:
             x = getattr(self, _TABLE_SOURCE.get(name, name))
@@ -183,7 +207,8 @@ class ReferenceBank:
             extra: other per-frame fields to gather too, e.g. ``("joints", "wrist_pos")``.
 
         Returns:
-            ``{field: (N, ...)}``: :data:`FRAME_FIELDS` (and :data:`OBJECT_FIELDS` with objects), plus ``extra``.
+            ``{field: (N, ...)}``: :data:`FRAME_FIELDS` (and :data:`OBJECT_FIELDS` with objects,
+            :data:`ARTICULATION_FIELDS` with articulated ones), plus ``extra``.
         """
         out = self.unpack(self.lookup(seq, t))
         tc = torch.minimum(t, self.length[seq] - 1)

@@ -14,7 +14,13 @@ from dataclasses import dataclass
 
 import torch
 
-from maniptrans.envs.errors import contact_magnitudes, group_errors, object_angles, object_distances
+from maniptrans.envs.errors import (
+    articulation_errors,
+    contact_magnitudes,
+    group_errors,
+    object_angles,
+    object_distances,
+)
 from maniptrans.envs.state import SimState
 from maniptrans.geometry import quat_angle
 
@@ -125,3 +131,22 @@ def contact(
     :func:`contact_weights` of the reference fingertip-to-object distances (``near``, ``width`` in m)."""
     total = (contact_magnitudes(s) * contact_weights(ref["tip_dist"], near, width)).sum(-1)  # (N, H)
     return (weight * torch.exp(-decay / (total + 1e-5))).sum(-1)
+
+
+def _joint_units(s: SimState, slide_scale: float) -> torch.Tensor:
+    """``(A,)`` per articulated joint: 1 for a hinge (rad), ``slide_scale`` for a slide (per m)."""
+    return torch.where(s.art_hinge, 1.0, slide_scale).to(s.art_q.dtype)
+
+
+def object_articulation(
+    s: SimState, ref: dict, ctx: RewardContext, *, weight: float, decay: float, slide_scale: float
+) -> torch.Tensor:
+    """``w exp(-decay |theta - theta_ref|)`` per articulated object (rad; a slide's m times ``slide_scale``)."""
+    return exp_term(weight, decay, articulation_errors(s, ref) * _joint_units(s, slide_scale)).sum(-1)
+
+
+def object_articulation_vel(
+    s: SimState, ref: dict, ctx: RewardContext, *, weight: float, decay: float, slide_scale: float
+) -> torch.Tensor:
+    """``w exp(-decay |dtheta - dtheta_ref|)`` per articulated object (rad/s; a slide's m/s times ``slide_scale``)."""
+    return exp_term(weight, decay, (s.art_dq - ref["art_dq"]).abs() * _joint_units(s, slide_scale)).sum(-1)

@@ -15,6 +15,8 @@ from maniptrans.sim.scene import Scene
 #: dtype of the state, references and terms: the tensors are small, their ops memory- and dispatch-bound, so
 #: float32 halves their traffic (MuJoCo's float64 state is converted in the gather; the GPU backend is float32)
 TERM_DTYPE = torch.float32
+#: state fields that are per scene, not per env
+CONSTANT_FIELDS = ("obj_mass", "art_hinge")
 
 
 @dataclass
@@ -44,6 +46,9 @@ class SimState:
     obj_com: torch.Tensor | None = None  # (N, K, 3) centre of mass (world)
     obj_mass: torch.Tensor | None = None  # (K,)
     hand_contacts: torch.Tensor | None = None  # (N, H) contact points between each whole hand and the objects
+    art_q: torch.Tensor | None = None  # (N, A) joint value of each articulated object's part (rad or m)
+    art_dq: torch.Tensor | None = None  # (N, A) its velocity
+    art_hinge: torch.Tensor | None = None  # (A,) bool: a hinge (rad), else a slide (m)
     #: values derived from this state that several terms share (see :mod:`maniptrans.envs.errors`)
     derived: dict = field(default_factory=dict, repr=False, compare=False)
 
@@ -51,7 +56,7 @@ class SimState:
         """The state of environments ``ids`` only."""
         return SimState(
             **{
-                f.name: (v if v is None or f.name == "obj_mass" else v[ids])
+                f.name: (v if v is None or f.name in CONSTANT_FIELDS else v[ids])
                 for f in dataclasses.fields(self)
                 if f.name != "derived"
                 for v in [getattr(self, f.name)]
@@ -62,7 +67,7 @@ class SimState:
         """Write ``other`` (the state of environments ``ids``) into this state in place."""
         for f in dataclasses.fields(self):
             mine = getattr(self, f.name)
-            if mine is not None and f.name not in ("obj_mass", "derived"):
+            if mine is not None and f.name not in (*CONSTANT_FIELDS, "derived"):
                 mine[ids] = getattr(other, f.name)
         self.derived.clear()
 
@@ -120,6 +125,14 @@ class StateReader:
         self.obj_body = torch.tensor([o.body for o in objs], dtype=torch.long)
         self.obj_mass = torch.tensor([float(m.body_subtreemass[o.body]) for o in objs], dtype=TERM_DTYPE)
         self.dt_control = sim.timestep * sim.substeps
+        # articulated objects' joints, after everything else in the qpos/qvel gathers (rigid scenes: none)
+        arts = [o for o in objs if o.articulated]
+        self.num_articulated = len(arts)
+        self.art_qpos = torch.tensor([o.joint_qpos for o in arts], dtype=torch.long)  # (A,)
+        self.art_dof = torch.tensor([o.joint_dof for o in arts], dtype=torch.long)
+        self.art_hinge = torch.tensor([o.obj.joint == "hinge" for o in arts], dtype=torch.bool)
+        self.qpos_cols = torch.cat([self.qpos_cols, self.art_qpos])
+        self.qvel_cols = torch.cat([self.qvel_cols, self.art_dof])
 
     def read(self, b: SimBackend, prev_points: torch.Tensor | None, ids: torch.Tensor | None = None) -> SimState:
         """Gather the state after a step (or a reset) from backend ``b``.
@@ -162,12 +175,16 @@ class StateReader:
             wrist_torque=wrist_cmd[..., 3:] * self.torque_gear,
             contact_force=contact,
         )
+        A = self.num_articulated
         if K:
-            obj_q = qpos[:, (7 + n) * H :].view(N, K, 7)
+            obj_q = qpos[:, (7 + n) * H : (7 + n) * H + 7 * K].view(N, K, 7)
             state.obj_pos, state.obj_quat = obj_q[..., :3], obj_q[..., 3:]
-            state.obj_lin_vel = qvel[:, (3 + n) * H :].view(N, K, 3)
+            state.obj_lin_vel = qvel[:, (3 + n) * H : (3 + n) * H + 3 * K].view(N, K, 3)
             state.obj_ang_vel = ang[:, H:]
             state.obj_com = gather(b.xipos, self.obj_body)
             state.obj_mass = self.obj_mass
             state.hand_contacts = gather(b.sensordata, self.hand_found_cols).view(N, H, K).sum(-1)
+        if A:
+            state.art_q, state.art_dq = qpos[:, -A:], qvel[:, -A:]
+            state.art_hinge = self.art_hinge
         return state

@@ -16,6 +16,7 @@ from collections.abc import Callable
 import torch
 
 from maniptrans.envs.errors import (
+    articulation_errors,
     contact_magnitudes,
     object_angles,
     object_distances,
@@ -47,16 +48,20 @@ def reward_terms(task: Task, s: SimState, ref: dict, ctx: RewardContext) -> torc
     return torch.nan_to_num(torch.stack(columns, -1), nan=0.0)
 
 
-def tracking_errors(s: SimState, ref: dict, has_objects: bool) -> torch.Tensor:
+def tracking_errors(s: SimState, ref: dict, has_objects: bool, has_articulation: bool = False) -> torch.Tensor:
     """``(N, 4)`` float32: mean keypoint and fingertip distance (m; 1 where undefined), mean object position (m)
-    and rotation (rad) error (0 without objects)."""
+    and rotation (rad) error (0 without objects); with articulated objects a fifth column, their mean joint error
+    (rad or m)."""
     joint = torch.nan_to_num(point_distances(s, ref).mean((-1, -2)), nan=1.0)
     tip = torch.nan_to_num(tip_distances(s, ref).mean((-1, -2)), nan=1.0)
     if has_objects:
         pos, rot = object_distances(s, ref).mean(-1), object_angles(s, ref).mean(-1)
     else:
         pos = rot = torch.zeros_like(joint)
-    return torch.stack([joint, tip, pos, rot], -1).float()
+    columns = [joint, tip, pos, rot]
+    if has_articulation:
+        columns.append(articulation_errors(s, ref).mean(-1))
+    return torch.stack(columns, -1).float()
 
 
 class StepTerms:
@@ -70,6 +75,7 @@ class StepTerms:
         obs_ctx: observation constants (BPS codes, joint limits; gravity is passed per call).
         has_objects: whether the scene has objects.
         compile: run through ``torch.compile``.
+        has_articulation: whether the scene has articulated objects (a fifth error column).
     """
 
     def __init__(
@@ -81,9 +87,10 @@ class StepTerms:
         obs_ctx: ObsContext,
         has_objects: bool,
         compile: bool = False,
+        has_articulation: bool = False,
     ):
         self.task, self.unpack, self.reward_ctx, self.group_threshold = task, unpack, reward_ctx, group_threshold
-        self.obs_ctx, self.has_objects = obs_ctx, has_objects
+        self.obs_ctx, self.has_objects, self.has_articulation = obs_ctx, has_objects, has_articulation
         self._run = torch.compile(self.compute, dynamic=False) if compile else self.compute
         self._compiled = compile
 
@@ -126,7 +133,8 @@ class StepTerms:
         failures = torch.stack(failures, -1) if failures else torch.zeros(len(ref_rows), 0, dtype=torch.bool)
         ctx = dataclasses.replace(self.obs_ctx, gravity=gravity)
         observations = tuple(observation_groups(self.task, s, next_ref, ctx))
-        return terms, failures, observations, no_contact, tracking_errors(s, ref, self.has_objects)
+        errors = tracking_errors(s, ref, self.has_objects, self.has_articulation)
+        return terms, failures, observations, no_contact, errors
 
     def __call__(self, state: SimState, ref_rows, next_rows, no_contact, gravity, scale: float):
         """:meth:`compute` on ``state`` (compiled when asked; eager where compiling fails)."""

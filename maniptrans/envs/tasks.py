@@ -209,3 +209,26 @@ def with_retarget_observation(task: str | Mapping) -> dict:
         **{"retarget_action": extra["observations"]["retarget_action"]},
     }
     return node
+
+
+#: the task file whose observation, reward and termination entries an articulated scene adds
+ARTICULATION_TASK = "residual_articulated"
+
+
+def with_articulation_terms(task: str | Mapping) -> dict:
+    """A task node with the articulation entries of ``conf/task/residual_articulated.yaml`` added where it lacks
+    them (an entry it has, even a null one, is kept): what a scene with an articulated object runs."""
+    node = resolve_task_node(task)
+    extra = task_config(ARTICULATION_TASK)
+    base = task_config("residual")
+    for kind in ("observations", "rewards", "terminations"):
+        mine = dict(node.get(kind) or {})
+        for name, entry in (extra.get(kind) or {}).items():
+            if name in (base.get(kind) or {}):
+                continue
+            if name not in mine:
+                mine[name] = entry
+            elif isinstance(mine[name], Mapping) and "_target_" not in mine[name]:  # a partial override
+                mine[name] = {**entry, **mine[name]}
+        node[kind] = mine
+    return node

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import torch
 
-from maniptrans.envs.errors import group_errors, object_angles, object_distances
+from maniptrans.envs.errors import articulation_errors, group_errors, object_angles, object_distances
 from maniptrans.envs.state import SimState
 
 
@@ -57,6 +57,14 @@ def object_failure(s: SimState, ref: dict, ctx: TerminationContext, *, pos: floa
     far = object_distances(s, ref) > pos * k
     turned = object_angles(s, ref) > math.radians(rot_deg) * k
     return (far | turned).any(-1)
+
+
+def articulation_failure(
+    s: SimState, ref: dict, ctx: TerminationContext, *, rot_deg: float, pos: float
+) -> torch.Tensor:
+    """An articulated object's joint error above ``rot_deg scale^3`` (deg, hinge) or ``pos scale^3`` (m, slide)."""
+    limit = torch.where(s.art_hinge, math.radians(rot_deg), pos).to(s.art_q.dtype) * ctx.scale**3
+    return (articulation_errors(s, ref) > limit).any(-1)
 
 
 def contact_failure(

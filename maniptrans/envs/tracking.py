@@ -20,6 +20,7 @@ from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
 from maniptrans.config import KEYPOINT_NAMES, ObjectsConfig, SimConfig
+from maniptrans.data.articulated import articulated_object_of, whole_mesh
 from maniptrans.data.objects import BPSEncoder, RigidObject, object_mesh
 from maniptrans.data.schema import Sequence
 from maniptrans.embodiments import Embodiment
@@ -31,7 +32,7 @@ from maniptrans.envs.reference import HandInit, ReferenceBank
 from maniptrans.envs.rewards import RewardContext
 from maniptrans.envs.state import TERM_DTYPE, SimState, StateReader
 from maniptrans.envs.step_terms import StepTerms, observation_groups, tracking_errors
-from maniptrans.envs.tasks import Task, build_task
+from maniptrans.envs.tasks import Task, build_task, resolve_task_node, with_articulation_terms
 from maniptrans.geometry import quat_apply, quat_conj, quat_mul, rotvec_to_quat
 from maniptrans.sim import backend_class
 from maniptrans.sim.scene import build_scene
@@ -70,7 +71,13 @@ class TrackingEnv(EnvBase):
         # plain dataclasses: attribute access in the step loop stays cheap (no DictConfig lookups)
         cfg = OmegaConf.to_object(cfg) if OmegaConf.is_config(cfg) else cfg
         sim = OmegaConf.to_object(sim) if OmegaConf.is_config(sim) else sim
-        self.task: Task = build_task(cfg.task)
+        first = sequences[0]
+        articulated = [n for n in first.object_names if first.objects[n].articulated]
+        task_node = cfg.task
+        if articulated and resolve_task_node(task_node).get("needs_objects"):  # the part's terms join the object's
+            task_node = with_articulation_terms(task_node)
+            cfg = dataclasses.replace(cfg, task=task_node)
+        self.task: Task = build_task(task_node)
         self.cfg, self.sim_cfg = cfg, sim
         objects_cfg = objects_cfg or ObjectsConfig()
         sides = list(sides or sequences[0].sides)
@@ -83,30 +90,28 @@ class TrackingEnv(EnvBase):
         self.bank = ReferenceBank(sequences, sides, hands, inits)
         self.retargeted = inits is not None
         # the scene: objects from the first sequence (all sequences share them)
-        first = sequences[0]
-        meshes = (
-            {n: object_mesh(first.objects[n].mesh_path) for n in first.object_names} if self.task.needs_objects else {}
-        )
+        names = first.object_names if self.task.needs_objects else []
+        asset = {
+            "max_hulls": objects_cfg.max_hulls,
+            "threshold": objects_cfg.threshold,
+            "max_hull_vertices": objects_cfg.max_hull_vertices,
+            "density": objects_cfg.density,
+            "max_mass": objects_cfg.max_mass,
+        }
         objs = [
-            RigidObject.from_mesh(
-                n,
-                meshes[n],
-                first.objects[n].mass,
-                objects_cfg.max_hulls,
-                objects_cfg.threshold,
-                objects_cfg.max_hull_vertices,
-                objects_cfg.density,
-                objects_cfg.max_mass,
-            )
-            for n in meshes
+            articulated_object_of(first.objects[n], **asset)
+            if first.objects[n].articulated
+            else RigidObject.from_mesh(n, object_mesh(first.objects[n].mesh_path), first.objects[n].mass, **asset)
+            for n in names
         ]
-        poses = [(first.objects[n].pos[0].tolist(), first.objects[n].quat[0].tolist()) for n in meshes]
+        poses = [(first.objects[n].pos[0].tolist(), first.objects[n].quat[0].tolist()) for n in names]
         self.scene = build_scene(embodiment, tuple(sides), objs, sim, poses)
         cls = backend_cls or backend_class(sim.backend)
         kwargs = {"nthread": sim.threads} if sim.backend == "cpu" and backend_cls is None else {}
         self.backend = cls(self.scene.model, cfg.num_envs, **kwargs)
         self.reader = StateReader(self.scene, sides, sim)
         self.num_objects = len(objs)
+        self.num_articulated = self.reader.num_articulated
         self._setup_constants(hands, objs, objects_cfg)
         self._setup_buffers()
         self.step_terms = StepTerms(
@@ -117,6 +122,7 @@ class TrackingEnv(EnvBase):
             self.obs_ctx,
             bool(self.num_objects),
             compile=cfg.compile,
+            has_articulation=bool(self.num_articulated),
         )
         self.curriculum = Curriculum(self.task.curriculum, cfg.training)
         #: whether the virtual object controller may act (training, with objects); it stops once its scale is 0
@@ -148,7 +154,7 @@ class TrackingEnv(EnvBase):
         bps = None
         if objs:
             enc = BPSEncoder(objects_cfg.bps_points, objects_cfg.bps_radius, objects_cfg.surface_samples)
-            bps = torch.stack([enc.encode(o.mesh) for o in objs]).to(TERM_DTYPE)
+            bps = torch.stack([enc.encode(whole_mesh(o)) for o in objs]).to(TERM_DTYPE)
         self.obs_ctx = ObsContext(
             bps=bps,
             gravity=torch.full((self.cfg.num_envs,), 9.81, dtype=TERM_DTYPE),
@@ -159,10 +165,8 @@ class TrackingEnv(EnvBase):
         self.dt = self.sim_cfg.timestep * self.sim_cfg.substeps
         # object geoms whose friction the curriculum scales
         m = self.scene.model
-        self.object_geoms = torch.tensor(
-            [g for g in range(m.ngeom) if m.geom_bodyid[g] in [o.body for o in self.scene.objects.values()]],
-            dtype=torch.long,
-        )
+        bodies = [b for o in self.scene.objects.values() for b in (o.body, o.part_body) if b is not None]
+        self.object_geoms = torch.tensor([g for g in range(m.ngeom) if m.geom_bodyid[g] in bodies], dtype=torch.long)
         self.object_friction = (
             torch.as_tensor(m.geom_friction[self.object_geoms.numpy(), 0]) if len(self.object_geoms) else torch.zeros(0)
         )
@@ -231,6 +235,9 @@ class TrackingEnv(EnvBase):
                 tip_error=Unbounded(shape=(N, 1), dtype=torch.float32),
                 object_pos_error=Unbounded(shape=(N, 1), dtype=torch.float32),
                 object_rot_error=Unbounded(shape=(N, 1), dtype=torch.float32),
+                **(
+                    {"articulation_error": Unbounded(shape=(N, 1), dtype=torch.float32)} if self.num_articulated else {}
+                ),
                 sequence=Unbounded(shape=(N, 1), dtype=torch.int64),
                 **{f"fail_{k}": Categorical(2, shape=(N, 1), dtype=torch.bool) for k in self.task.terminations},
                 shape=(N,),
@@ -323,6 +330,9 @@ class TrackingEnv(EnvBase):
             qpos[:, r.obj_qpos] = torch.cat([opos, oquat], -1)
             olin, oang = start["obj_lin_vel"].double(), start["obj_ang_vel"].double()
             qvel[:, r.obj_dof] = torch.cat([olin, quat_apply(quat_conj(oquat), oang)], -1)
+        if self.num_articulated:
+            qpos[:, r.art_qpos] = start["art_q"].double()
+            qvel[:, r.art_dof] = start["art_dq"].double()
         self.joint_target[ids] = q
         self.wrist_cmd[ids] = 0.0
         self.no_contact[ids] = 0
@@ -360,7 +370,8 @@ class TrackingEnv(EnvBase):
         new = self._reset_envs(ids)
         if self._reset_buffer is None or len(ids) == self.cfg.num_envs:
             out = self._reset_output(self._observations())
-            self._reset_buffer = out.select("observation", *[("info", k) for k in RESET_INFO_KEYS]).clone()
+            keys = RESET_INFO_KEYS + ("articulation_error",) * bool(self.num_articulated)
+            self._reset_buffer = out.select("observation", *[("info", k) for k in keys]).clone()
         else:
             # TorchRL's EnvBase.reset keeps the other envs' values from its input (or zeros without them), so only
             # the reset rows are written, into a buffer of ours; its other rows are stale
@@ -496,7 +507,7 @@ class TrackingEnv(EnvBase):
         t, seq = self.t[rows], self.seq[rows]
         zeros = torch.zeros(len(t), 1, dtype=torch.bool)
         if errors is None:  # tracking errors (m, rad) at the current frame
-            errors = tracking_errors(state, self.reference(t, seq), bool(self.num_objects))
+            errors = tracking_errors(state, self.reference(t, seq), bool(self.num_objects), bool(self.num_articulated))
         counters = torch.stack([t, self.steps[rows], seq], -1)  # a copy: the env's counters change in place
         info = {
             "reached_end": zeros if reached_end is None else reached_end[:, None],
@@ -509,6 +520,8 @@ class TrackingEnv(EnvBase):
             "object_pos_error": errors[:, 2:3],
             "object_rot_error": errors[:, 3:4],
         }
+        if self.num_articulated:
+            info["articulation_error"] = errors[:, 4:5]
         for k in self.task.terminations:
             info[f"fail_{k}"] = zeros if fails is None else fails[k][:, None]
         return info
@@ -546,7 +559,7 @@ class TrackingEnv(EnvBase):
             )
         N = len(ids)
         info = self._info(ids, state if state is not None else self.state.rows(ids))
-        info = {k: info[k] for k in RESET_INFO_KEYS}
+        info = {k: info[k] for k in RESET_INFO_KEYS + ("articulation_error",) * bool(self.num_articulated)}
         return TensorDict(
             {"observation": TensorDict(obs, batch_size=[N]), "info": TensorDict(info, batch_size=[N])}, batch_size=[N]
         )

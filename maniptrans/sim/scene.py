@@ -17,6 +17,7 @@ import mujoco
 import numpy as np
 
 from maniptrans.config import SimConfig
+from maniptrans.data.articulated import ArticulatedObject
 from maniptrans.data.objects import RigidObject
 from maniptrans.embodiments import Embodiment, Hand
 
@@ -57,13 +58,21 @@ class HandIndex:
 
 @dataclass
 class ObjectIndex:
-    """Where one object lives in the compiled scene."""
+    """Where one object lives in the compiled scene (an articulated object: its base, and its part's joint)."""
 
     name: str
-    obj: RigidObject
+    obj: RigidObject | ArticulatedObject
     body: int
     qpos: slice  # 7
     dof: slice  # 6
+    part_body: int | None = None  # articulated: the part's body ...
+    joint_qpos: int | None = None  # ... its joint's qpos address ...
+    joint_dof: int | None = None  # ... and dof address
+
+    @property
+    def articulated(self) -> bool:
+        """A base and a part on one joint."""
+        return self.part_body is not None
 
 
 @dataclass
@@ -251,7 +260,7 @@ def add_table(spec: mujoco.MjSpec, sim: SimConfig) -> None:
 def build_scene(
     embodiment: Embodiment,
     sides: Sequence[str] = ("right",),
-    objects: Sequence[RigidObject] = (),
+    objects: Sequence[RigidObject | ArticulatedObject] = (),
     sim: SimConfig | None = None,
     object_poses: Sequence[tuple[Sequence[float], Sequence[float]]] | None = None,
 ) -> Scene:
@@ -260,7 +269,8 @@ def build_scene(
     Args:
         embodiment: the hand plugin.
         sides: ``("right",)``, ``("left",)`` or ``("right", "left")``.
-        objects: zero to two rigid objects.
+        objects: zero to two rigid or articulated objects (an articulated object's joint gets
+            ``sim.articulation``'s damping and friction).
         sim: physics settings (defaults of :class:`SimConfig` when None).
         object_poses: ``[(pos (3,), quat wxyz (4,)), ...]`` per object; default: on the table at the origin.
 
@@ -281,27 +291,38 @@ def build_scene(
     for side in sides:
         _add_hand(spec, embodiment.hand(side), side, embodiment, sim)
     object_names = [o.name for o in objects]
+    articulated = {o.name for o in objects if isinstance(o, ArticulatedObject)}
     for side in sides:
-        _add_contact_sensors(spec, embodiment.hand(side), side, embodiment, object_names)
+        _add_contact_sensors(spec, embodiment.hand(side), side, embodiment, object_names, articulated)
     for i, obj in enumerate(objects):
+        mesh = obj.base.mesh if obj.name in articulated else obj.mesh
         if object_poses is not None:
             pos, quat = object_poses[i]
         else:
-            pos, quat = (0.0, 0.0, float(-obj.mesh.bounds[0, 2]) + 1e-3), (1.0, 0.0, 0.0, 0.0)
-        add_object(spec, obj, pos, quat, sim)
+            pos, quat = (0.0, 0.0, float(-mesh.bounds[0, 2]) + 1e-3), (1.0, 0.0, 0.0, 0.0)
+        if obj.name in articulated:
+            a = sim.articulation
+            add_articulated_object(spec, obj, pos, quat, sim, damping=a.damping, frictionloss=a.frictionloss)
+        else:
+            add_object(spec, obj, pos, quat, sim)
     model = spec.compile()
     scene = Scene(spec, model, {}, {})
     for side in sides:
         scene.hands[side] = _index_hand(model, embodiment, side, object_names)
     for obj in objects:
         jnt = model.joint(f"{obj.name}/root")
-        scene.objects[obj.name] = ObjectIndex(
+        index = ObjectIndex(
             obj.name,
             obj,
             model.body(obj.name).id,
             slice(jnt.qposadr[0], jnt.qposadr[0] + 7),
             slice(jnt.dofadr[0], jnt.dofadr[0] + 6),
         )
+        if obj.name in articulated:
+            part = model.joint(f"{obj.name}/joint")
+            index.part_body = model.body(obj.part.name).id
+            index.joint_qpos, index.joint_dof = int(part.qposadr[0]), int(part.dofadr[0])
+        scene.objects[obj.name] = index
     _set_gains(scene, embodiment, sim)
     return scene
 
@@ -310,20 +331,28 @@ def _contact_sensor_name(side: str, i: int | str, obj: str) -> str:
     return f"{side}/contact{i}/{obj}"
 
 
-def _add_contact_sensors(spec: mujoco.MjSpec, hand: Hand, side: str, emb: Embodiment, objects: list[str]) -> None:
+def _add_contact_sensors(
+    spec: mujoco.MjSpec, hand: Hand, side: str, emb: Embodiment, objects: list[str], articulated: set[str] = frozenset()
+) -> None:
     """One MuJoCo contact sensor per (contact body, object): found count + net force (``reduce=netforce``); and one per
-    object for the whole hand (its root body's subtree)."""
+    object for the whole hand (its root body's subtree). An articulated object is its base's subtree: base and part
+    (a finger on a lid touches the object)."""
     for i, body in enumerate(emb.cfg.contact_bodies):
         for obj in objects:
             sensor = spec.add_sensor(name=_contact_sensor_name(side, i, obj), type=mujoco.mjtSensor.mjSENS_CONTACT)
             sensor.objtype, sensor.objname = mujoco.mjtObj.mjOBJ_BODY, f"{side}/{hand.name(body)}"
-            sensor.reftype, sensor.refname = mujoco.mjtObj.mjOBJ_BODY, obj
+            sensor.reftype, sensor.refname = _object_ref(obj, articulated), obj
             sensor.intprm = [3, 3, 1]  # data = found | force, reduce = netforce, num = 1
     for obj in objects:  # the whole hand: the subtree of its root body
         sensor = spec.add_sensor(name=_contact_sensor_name(side, "_hand", obj), type=mujoco.mjtSensor.mjSENS_CONTACT)
         sensor.objtype, sensor.objname = mujoco.mjtObj.mjOBJ_XBODY, f"{side}/{hand.root_body}"
-        sensor.reftype, sensor.refname = mujoco.mjtObj.mjOBJ_BODY, obj
+        sensor.reftype, sensor.refname = _object_ref(obj, articulated), obj
         sensor.intprm = [3, 3, 1]
+
+
+def _object_ref(obj: str, articulated: set[str]):
+    """A contact sensor's side for object ``obj``: its body, or the subtree of an articulated object's base."""
+    return mujoco.mjtObj.mjOBJ_XBODY if obj in articulated else mujoco.mjtObj.mjOBJ_BODY
 
 
 def _index_hand(model: mujoco.MjModel, emb: Embodiment, side: str, objects: list[str]) -> HandIndex:
