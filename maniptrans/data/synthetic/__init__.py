@@ -28,6 +28,7 @@ import torch
 from maniptrans.config import TIPS, SyntheticDataConfig
 from maniptrans.data.preprocess import make_hand, make_object
 from maniptrans.data.schema import Sequence, make_sequence
+from maniptrans.data.synthetic.articulated import PartPlan, bottle_cap_task, box_lid_task, laptop_task
 from maniptrans.data.synthetic.common import FPS, KINDS, PALM, SHAPES, SIDES, WORKSPACE
 from maniptrans.data.synthetic.hand import bone_lengths, mano_hand, mano_keypoints, skeleton_points
 from maniptrans.data.synthetic.motion import hand_only_sequence, hand_only_trajectory, interpolate_keyframes, min_jerk
@@ -76,6 +77,10 @@ TASK_PLANS = {
         gen, seconds, (pick(shapes), pick(shapes))
     ),
     "handover": lambda gen, seconds, pick, sides, shapes: handover_task(gen, seconds, pick(sides), pick(shapes)),
+    # articulated objects (a base and a hinged part; data/synthetic/articulated.py)
+    "box_lid_open": box_lid_task,
+    "laptop_open": laptop_task,
+    "bottle_cap": bottle_cap_task,
 }
 TASKS = tuple(TASK_PLANS)
 
@@ -100,9 +105,19 @@ def assemble(
         hands[plan.side] = hand
         inside = ((t >= plan.hold[0] - 1e-6) & (t <= plan.hold[1] + 1e-6)).nonzero()[:, 0]
         hold[plan.side] = (int(inside[0]), int(inside[-1]))
-    objs = {
-        name: make_object(pos, quat, fps, mesh_path=prim.uri, name=name) for name, (prim, pos, quat) in obj_traj.items()
-    }
+    parts = {o.base.name: o for o in objects if isinstance(o, PartPlan)}  # base name -> its hinged part
+    objs = {}
+    for name, (prim, pos, quat) in obj_traj.items():
+        if any(name == p.name for p in parts.values()):
+            continue  # a part belongs to its base's trajectory
+        part = parts.get(name)
+        if part is None:
+            objs[name] = make_object(pos, quat, fps, mesh_path=prim.uri, name=name)
+        else:
+            angle = part.angle(t)
+            objs[name] = make_object(
+                pos, quat, fps, prim.uri, name, articulation=angle, part_mesh_path=part.prim.uri, joint=part.joint()
+            )
     return make_sequence(hands, objs, fps=fps, **meta), hold
 
 
