@@ -233,6 +233,7 @@ def select_sequence(cfg: DictConfig, seqs: list) -> Any:
 
 
 def _train_residual(cfg: DictConfig, run_dir: Path, seq=None, emb=None) -> TrainedResidual:
+    from maniptrans.data.articulated import whole_mesh
     from maniptrans.data.loaders import load_data
     from maniptrans.envs.config import evaluation_env_config
     from maniptrans.envs.reference import retargeted_inits
@@ -280,7 +281,7 @@ def _train_residual(cfg: DictConfig, run_dir: Path, seq=None, emb=None) -> Train
     )
     m = env.scene.model
     objects = [
-        {"name": name, "mass_kg": float(m.body_mass[o.body]), "size_m": float(max(o.obj.mesh.extents))}
+        {"name": name, "mass_kg": float(m.body_subtreemass[o.body]), "size_m": float(max(whole_mesh(o.obj).extents))}
         for name, o in env.scene.objects.items()
     ]
     return TrainedResidual(result, policy.actor, emb, seq, meta, make_env, objects)
