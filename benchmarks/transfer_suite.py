@@ -15,7 +15,10 @@ skipped when rerun; jobs run one single-thread process per core (``--jobs``). Th
 deterministically from :data:`SUITE` and checked against the digests in ``<out>/suite.json``: tuning cannot change
 them silently (bump :data:`SUITE_VERSION` when the list or the generator changes on purpose).
 
-Usage: python benchmarks/transfer_suite.py [--out outputs/transfer_suite] [--frames 500000] [--jobs 2]
+``--suite articulated`` runs the articulated suite instead (issue #16: box lids, laptops, bottle caps; generated
+clips as npz, E_a in the table).
+
+Usage: python benchmarks/transfer_suite.py [--suite capture|articulated] [--out DIR] [--frames 500000] [--jobs 2]
     [--only single_2s,...] [--methods maniptrans,rl_only,retarget_residual] [--embodiment inspire] [--table-only]
 """
 
@@ -52,29 +55,49 @@ SUITE = {
     "handover_4s": ("handover", 41, 4.0, ("box",)),
     "handover_8s": ("handover", 42, 8.0, ("cylinder",)),
 }
+#: the articulated suite (issue #16, ``--suite articulated``): a base and a hinged part, generated clips stored as
+#: npz (the capture-like ``tracks`` form has no joint); name -> (task, seed, seconds, shapes)
+ARTICULATED_VERSION = 1
+ARTICULATED_SUITE = {
+    "box_lid_4s": ("box_lid_open", 51, 4.0, ("box",)),
+    "box_lid_5s": ("box_lid_open", 52, 5.0, ("box",)),
+    "laptop_3s": ("laptop_open", 61, 3.0, ("box",)),
+    "laptop_4s": ("laptop_open", 62, 4.0, ("box",)),
+    "bottle_cap_4s": ("bottle_cap", 71, 4.0, ("cylinder",)),
+    "bottle_cap_5s": ("bottle_cap", 72, 5.0, ("cylinder",)),
+}
+SUITES = {"capture": (SUITE, SUITE_VERSION), "articulated": (ARTICULATED_SUITE, ARTICULATED_VERSION)}
 METHODS = {"maniptrans": "imitator", "rl_only": "none", "retarget_residual": "retarget"}
 ROW_ORDER = ("maniptrans", "retarget_only", "rl_only", "retarget_residual")
 
 
-def make_clips(out: Path, names: list[str]) -> Path:
+def make_clips(out: Path, names: list[str], suite: str = "capture") -> Path:
     """Generate the suite's clips into ``out/clips`` (deterministic) and check them against ``out/suite.json``."""
     sys.path.insert(0, str(ROOT))
+    from maniptrans.data.npz import save_sequence
     from maniptrans.data.realism import CaptureRealism, write_capture_clip
     from maniptrans.data.synthetic import hand_object_sequence, sequence_generator
 
+    sequences, version = SUITES[suite]
     clips = out / "clips"
     manifest_file = out / "suite.json"
-    manifest = json.loads(manifest_file.read_text()) if manifest_file.is_file() else {"version": SUITE_VERSION}
-    if manifest["version"] != SUITE_VERSION:
-        raise SystemExit(f"{manifest_file}: suite version {manifest['version']}, this script is {SUITE_VERSION}")
+    manifest = json.loads(manifest_file.read_text()) if manifest_file.is_file() else {"version": version}
+    manifest.setdefault("suite", suite)
+    if manifest["version"] != version or manifest["suite"] != suite:
+        raise SystemExit(
+            f"{manifest_file}: suite {manifest['suite']} version {manifest['version']}, this is {suite} v{version}"
+        )
     digests = manifest.setdefault("digests", {})
     for name in names:
-        task, seed, seconds, shapes = SUITE[name]
+        task, seed, seconds, shapes = sequences[name]
         path = clips / f"{name}.npz"
         if not path.is_file():
             seq, _ = hand_object_sequence(task, sequence_generator(seed, 0), seconds, shapes=shapes, name=name)
-            realism = CaptureRealism(seed=seed, hand_scale=0.9 + 0.2 * ((seed * 7919) % 100) / 100)
-            write_capture_clip(seq, clips, realism)
+            if suite == "articulated":
+                save_sequence(seq, path)
+            else:
+                realism = CaptureRealism(seed=seed, hand_scale=0.9 + 0.2 * ((seed * 7919) % 100) / 100)
+                write_capture_clip(seq, clips, realism)
         digest = hashlib.sha1(path.read_bytes()).hexdigest()
         if digests.setdefault(name, digest) != digest:
             raise SystemExit(
@@ -98,9 +121,8 @@ def run_one(clips: Path, out: Path, name: str, method: str, args) -> dict | None
         "maniptrans",
         "stage=transfer",
         f"embodiment={args.embodiment}",
-        "data=tracks",
-        f"data.path={clips}",
-        "data.unit_scale=0.001",
+        *(["data=npz", f"data.path={clips}"] if args.suite == "articulated" else ["data=tracks", f"data.path={clips}"]),
+        *(["data.unit_scale=0.001"] if args.suite != "articulated" else []),
         f"stage.sequence={name}",
         f"stage.base={METHODS[method]}",
         f"stage.total_frames={args.frames}",
@@ -134,7 +156,7 @@ def _mean(values: list[float]) -> float:
     return sum(values) / len(values) if values else math.nan
 
 
-def table(out: Path, names: list[str]) -> str:
+def table(out: Path, names: list[str], suite: str = "capture") -> str:
     """The summary table (one row per method) from every finished run under ``out/runs``."""
     episodes: dict[str, list[dict]] = {m: [] for m in ROW_ORDER}
     walls: dict[str, list[float]] = {m: [] for m in ROW_ORDER}
@@ -153,12 +175,16 @@ def table(out: Path, names: list[str]) -> str:
             walls[method].append(r.get("suite_wall_s", r.get("wall_s", math.nan)))
             if r.get("first_success"):
                 to_success[method].append(r["first_success"]["frames"])
+    keys = ("E_r", "E_t", "E_j", "E_ft") + (("E_a",) if suite == "articulated" else ())
     lines = [
-        f"transfer suite v{SUITE_VERSION}: {len(names)} sequences",
+        f"transfer suite {suite} v{SUITES[suite][1]}: {len(names)} sequences",
         "",
-        "| method | SR single (%) | SR bimanual (%) | E_r (deg) | E_t (cm) | E_j (cm) | E_ft (cm) | done | "
-        "failures (termination@frame/length) | median wall (s) | median frames to success |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|",
+        "| method | SR single (%) | SR bimanual (%) | E_r (deg) | E_t (cm) | E_j (cm) | E_ft (cm) | "
+        + ("E_a (deg) | E_a all (deg) | " if suite == "articulated" else "")
+        + "done | failures (termination@frame/length) | median wall (s) | median frames to success |",
+        "|---|---:|---:|---:|---:|---:|---:|"
+        + ("---:|---:|" if suite == "articulated" else "")
+        + "---:|---|---:|---:|",
     ]
     for method in ROW_ORDER:
         eps = episodes[method]
@@ -170,7 +196,9 @@ def table(out: Path, names: list[str]) -> str:
             return f"{100 * sum(e['success'] for e in group) / len(group):.0f}" if group else "-"
 
         fails = Counter(f"{e['failure']}@{e['failure_frame']}/{e['seq_len']}" for e in eps if e["failure"])
-        errs = [f"{_mean([e[k] for e in ok]):.2f}" if ok else "-" for k in ("E_r", "E_t", "E_j", "E_ft")]
+        errs = [f"{_mean([e.get(k) for e in ok]):.2f}" if ok else "-" for k in keys]
+        if suite == "articulated":  # E_a over every rollout too: how far the part follows when the rollout fails
+            errs.append(f"{_mean([e.get('E_a') for e in eps]):.2f}" if eps else "-")
         wall = walls.get(method) or []
         med = f"{statistics.median(wall):.0f}" if wall else "-"
         fail_text = ", ".join(f"{k}" + (f" x{v}" if v > 1 else "") for k, v in fails.most_common(6)) or "-"
@@ -186,7 +214,8 @@ def table(out: Path, names: list[str]) -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--out", type=Path, default=ROOT / "outputs" / "transfer_suite")
+    ap.add_argument("--suite", choices=list(SUITES), default="capture", help="capture-like clips, or articulated")
+    ap.add_argument("--out", type=Path, default=None, help="default: outputs/transfer_suite[_articulated]")
     ap.add_argument("--frames", type=int, default=500_000, help="training frame budget per (sequence, method)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel single-thread runs")
     ap.add_argument("--only", default="", help="comma-separated sequence names (default: all)")
@@ -195,19 +224,22 @@ def main() -> None:
     ap.add_argument("--table-only", action="store_true", help="print the table of the finished runs")
     ap.add_argument("overrides", nargs="*", help="extra Hydra overrides for every run (e.g. sim.impratio=10)")
     args = ap.parse_args()
-    names = [n for n in args.only.split(",") if n] or list(SUITE)
-    unknown = [n for n in names if n not in SUITE]
+    sequences = SUITES[args.suite][0]
+    if args.out is None:
+        args.out = ROOT / "outputs" / ("transfer_suite" if args.suite == "capture" else f"transfer_suite_{args.suite}")
+    names = [n for n in args.only.split(",") if n] or list(sequences)
+    unknown = [n for n in names if n not in sequences]
     if unknown:
-        raise SystemExit(f"unknown sequences {unknown}; the suite has {list(SUITE)}")
+        raise SystemExit(f"unknown sequences {unknown}; the suite has {list(sequences)}")
     methods = [m for m in args.methods.split(",") if m]
     args.out.mkdir(parents=True, exist_ok=True)
     if not args.table_only:
-        clips = make_clips(args.out, names)
+        clips = make_clips(args.out, names, args.suite)
         jobs = [(n, m) for n in names for m in methods]
-        print(f"transfer suite v{SUITE_VERSION}: {len(jobs)} runs, {args.jobs} at a time, {args.frames} frames each")
+        print(f"transfer suite {args.suite}: {len(jobs)} runs, {args.jobs} at a time, {args.frames} frames each")
         with ThreadPoolExecutor(args.jobs) as pool:
             list(pool.map(lambda job: run_one(clips, args.out, *job, args), jobs))
-    print(table(args.out, names))
+    print(table(args.out, names, args.suite))
 
 
 if __name__ == "__main__":
