@@ -276,13 +276,26 @@ def mirror(seq: Sequence) -> Sequence:
             mass=o.mass,
             name=o.name,
             part_mesh_path=o.part_mesh_path,
-            joint=o.joint,
+            joint=_mirror_joint(o.joint) if o.articulated else o.joint,
             batch_size=o.batch_size,
         )
     tag, suffix = " [mirrored]", "_mirrored"
     desc = seq.description[: -len(tag)] if seq.description.endswith(tag) else seq.description + tag
     name = seq.name[: -len(suffix)] if seq.name.endswith(suffix) else seq.name + suffix
     return make_sequence(hands, objects, name=name, fps=seq.fps, source=seq.source, description=desc)
+
+
+def _mirror_joint(joint: str) -> str:
+    """An articulated object's joint in the mirrored object frame (points ``M x``): anchor and part placement
+    ``M x``, axis ``-M a`` (a reflection turns rotations the other way), so the angles keep their sign."""
+    import json
+
+    spec = json.loads(joint)
+    m = [-1.0, 1.0, 1.0]
+    spec["anchor"] = [a * b for a, b in zip(spec["anchor"], m, strict=True)]
+    spec["part_pos"] = [a * b for a, b in zip(spec.get("part_pos", [0.0, 0.0, 0.0]), m, strict=True)]
+    spec["axis"] = [-a * b if spec["type"] == "hinge" else a * b for a, b in zip(spec["axis"], m, strict=True)]
+    return json.dumps(spec)
 
 
 def crop(seq: Sequence, start: int = 0, stop: int | None = None) -> Sequence:

@@ -142,3 +142,17 @@ def test_npz_version_2_round_trips_an_articulated_object_and_version_1_files_sti
     np.savez(tmp_path / "bad.npz", **bad)
     with pytest.raises(SequenceFormatError, match=r"bad\.npz.*joint"):
         load_sequence(tmp_path / "bad.npz")
+
+
+def test_mirroring_an_articulated_sequence_mirrors_its_hinge(lid):
+    """The part's world pose of the mirrored sequence is the mirror image of the original's (M R M, M p)."""
+    from maniptrans.data.articulated import part_poses
+    from maniptrans.data.preprocess import mirror
+
+    o, m = lid.objects["object"], mirror(lid).objects["object"]
+    pos, rot = part_poses(o)
+    mpos, mrot = part_poses(m)
+    M = np.diag([-1.0, 1.0, 1.0])
+    np.testing.assert_allclose(mpos, pos @ M, atol=1e-5)
+    np.testing.assert_allclose(mrot, M @ rot @ M, atol=1e-5)
+    assert mirror(mirror(lid)).objects["object"].joint == o.joint
