@@ -35,6 +35,13 @@ from maniptrans.eval.table import format_markdown, to_csv, write_text_atomic
 
 log = logging.getLogger(__name__)
 
+#: printed under the tables when a rollout had an articulated object
+ARTICULATION_NOTE = (
+    "\nE_a: the articulated part's joint error, deg for a hinge and cm for a slide (success needs E_a < "
+    f"{PAPER_CRITERIA.max_articulation_deg:g} deg or {PAPER_CRITERIA.max_articulation_cm:g} cm); '-': none of the "
+    "rollouts averaged has an articulated object.\n"
+)
+
 #: built-in methods: ``env -> policy`` (``td -> td`` writing ``"action"``)
 BASELINES: dict[str, Callable[[TrackingEnv], Any]] = {"retarget_only": RetargetOnlyPolicy}
 
@@ -68,10 +75,15 @@ def with_reference(rollout: Rollout, seq: Sequence, embodiment: Embodiment) -> R
 
 
 def group_sequences(seqs: list[Sequence]) -> list[list[Sequence]]:
-    """Sequences that can share one env (same hands, object names and meshes), in first-seen order."""
+    """Sequences that can share one env (same hands, object names and meshes, and the same part and joint of each
+    articulated object), in first-seen order."""
     groups: dict[tuple, list[Sequence]] = {}
     for s in seqs:
-        key = (tuple(s.sides), tuple((n, s.objects[n].mesh_path) for n in s.object_names))
+        objects = tuple(
+            (n, s.objects[n].mesh_path, s.objects[n].part_mesh_path or "", s.objects[n].joint or "")
+            for n in s.object_names
+        )
+        key = (tuple(s.sides), objects)
         groups.setdefault(key, []).append(s)
     return list(groups.values())
 
@@ -287,12 +299,13 @@ def run_evaluation(cfg, run_dir: Path, emb: Embodiment) -> dict[str, Any]:
     rows, rows_all = ev.rows(True), ev.rows(False)
     per_rollout = [m.as_row() for m in ev.metrics]
     noise = f", keypoint noise sigma {stage.noise_sigma * 100:.2f} cm" if stage.noise_sigma > 0 else ""
+    articulated = any(m.articulated for m in ev.metrics)  # the E_a column (rigid-only tables: as before)
     md = (
         f"# Evaluation ({emb.name}{noise})\n\n"
         "Errors averaged over successful rollouts (the paper's convention):\n\n"
-        f"{format_markdown(rows)}\n\n"
+        f"{format_markdown(rows, articulated)}\n\n"
         "Errors averaged over all rollouts (frames until termination):\n\n"
-        f"{format_markdown(rows_all)}\n"
+        f"{format_markdown(rows_all, articulated)}\n" + (ARTICULATION_NOTE if articulated else "")
     )
     files = {
         "table_md": str(write_text_atomic(run_dir / "table.md", md)),

@@ -4,7 +4,8 @@ Everything downstream of a rollout reads this record and nothing else: the metri
 DexManipNet export (``export/dexmanipnet.py``), videos and plots. Another method's output converted to it is scored
 by the same code. Frame 0 is the state right after the reset at ``start_frame`` of the reference; frame ``i`` is the
 state after ``i`` control steps, compared with reference frame ``start_frame + i``. Units: metres, radians, seconds;
-quaternions wxyz; world frame.
+quaternions wxyz; world frame. An articulated object (a base and a part on one hinge or slide, issue #16) also
+carries its joint value, simulated and reference (rad for a hinge, m for a slide); a rigid one has None there.
 """
 
 from __future__ import annotations
@@ -60,12 +61,21 @@ class HandRollout:
 class ObjectRollout:
     """One manipulated object over ``T`` frames.
 
+    The pose is the base's for an articulated object; its part's joint value is in ``articulation``.
+
     Attributes:
         name: object name in the sequence.
-        mesh_path: its mesh (file path or primitive URI), as the sequence gives it.
+        mesh_path: its mesh (file path or primitive URI), as the sequence gives it (an articulated object's base).
         state: ``(T, 13)`` simulated pose and velocity (as :attr:`HandRollout.state`).
         ref_pos: ``(T, 3)`` reference position (m).
         ref_quat: ``(T, 4)`` reference orientation (wxyz).
+        articulation: ``(T,)`` simulated joint value of the part (rad for a hinge, m for a slide); None for a
+            rigid object.
+        ref_articulation: ``(T,)`` its reference value (same units); None for a rigid object.
+        joint_type: ``"hinge"`` or ``"slide"`` for an articulated object, ``""`` for a rigid one.
+        part_mesh_path: the part's mesh, as the sequence gives it (``""``: rigid, or not known).
+        joint: the sequence's joint description (:func:`maniptrans.data.articulated.joint_json`; ``""``: rigid, or
+            not known), enough with the two meshes to rebuild the object for rendering.
     """
 
     name: str
@@ -73,6 +83,16 @@ class ObjectRollout:
     state: np.ndarray
     ref_pos: np.ndarray
     ref_quat: np.ndarray
+    articulation: np.ndarray | None = None
+    ref_articulation: np.ndarray | None = None
+    joint_type: str = ""
+    part_mesh_path: str = ""
+    joint: str = ""
+
+    @property
+    def articulated(self) -> bool:
+        """A part on a joint (its joint value was recorded)."""
+        return self.articulation is not None
 
 
 @dataclass
@@ -145,16 +165,26 @@ def _finite_difference_velocity(pos: np.ndarray, quat: np.ndarray, dt: float) ->
     return lin, ang
 
 
-def _sequence_info(env, sequences) -> list[tuple[dict[str, str], str]]:
-    """Per bank sequence: ``({object: mesh path}, description)`` (empty without the sequences)."""
+def _sequence_info(env, sequences) -> list[tuple[dict[str, tuple[str, str, str]], str]]:
+    """Per bank sequence: ``({object: (mesh path, part mesh path, joint)}, description)`` (empty strings without the
+    sequences)."""
     sequences = sequences if sequences is not None else getattr(env, "sequences", None)
     if sequences is None:
-        return [({n: "" for n in env.bank.object_names}, "") for _ in env.bank.names]
+        return [({n: ("", "", "") for n in env.bank.object_names}, "") for _ in env.bank.names]
     if [s.name for s in sequences] != list(env.bank.names):
         raise ValueError(
             f"record_rollouts: sequences {[s.name for s in sequences]} are not the env's {list(env.bank.names)}"
         )
-    return [({n: s.objects[n].mesh_path for n in s.object_names}, s.description) for s in sequences]
+    return [
+        (
+            {
+                n: (s.objects[n].mesh_path, s.objects[n].part_mesh_path or "", s.objects[n].joint or "")
+                for n in s.object_names
+            },
+            s.description,
+        )
+        for s in sequences
+    ]
 
 
 def record_rollouts(env, policy, method: str, max_frames: int | None = None, sequences=None) -> list[Rollout]:
@@ -167,7 +197,9 @@ def record_rollouts(env, policy, method: str, max_frames: int | None = None, seq
     diverged ends one frame earlier (its last state is not physical) and counts as terminated.
 
     Body velocities in ``joint_state`` are backward finite differences of the body poses over the control step
-    ``env.dt`` (frame 0 repeats frame 1); root, joint and object velocities are the simulator's.
+    ``env.dt`` (frame 0 repeats frame 1); root, joint and object velocities are the simulator's. With articulated
+    objects (``env.num_articulated > 0``) each one's simulated joint value (``env.state.art_q``) and reference
+    (``env.reference(t)["art_q"]``) are recorded too.
 
     Args:
         env: the environment (``training=False``).
@@ -212,6 +244,8 @@ def record_rollouts(env, policy, method: str, max_frames: int | None = None, seq
         if env.num_objects:
             out["obj"] = torch.cat([s.obj_pos, s.obj_quat, s.obj_lin_vel, s.obj_ang_vel], -1)  # (N, K, 13)
             out["ref_obj_pos"], out["ref_obj_quat"] = ref["obj_pos"], ref["obj_quat"]
+        if env.num_articulated:
+            out["art_q"], out["ref_art_q"] = s.art_q, ref["art_q"]  # (N, A)
         return {k: v.detach().double().cpu().numpy().copy() for k, v in out.items()}
 
     with torch.no_grad(), set_interaction_type(InteractionType.DETERMINISTIC):
@@ -278,16 +312,23 @@ def _rollout_of(
             human_keypoints=x["human"][:T, i, h],
         )
     meshes, description = info[seq]
-    objects = [
-        ObjectRollout(
+    # articulated objects: column a of art_q is the a-th of env.bank.articulated (object order)
+    arts = {name: a for a, name in enumerate(env.bank.articulated)} if env.num_articulated else {}
+    objects = []
+    for k, name in enumerate(env.bank.object_names if env.num_objects else []):
+        mesh, part_mesh, joint = meshes.get(name, ("", "", ""))
+        o = ObjectRollout(
             name=name,
-            mesh_path=meshes.get(name, ""),
+            mesh_path=mesh,
             state=x["obj"][:T, i, k],
             ref_pos=x["ref_obj_pos"][:T, i, k],
             ref_quat=x["ref_obj_quat"][:T, i, k],
         )
-        for k, name in enumerate(env.bank.object_names)
-    ]
+        if name in arts:
+            a = arts[name]
+            o.articulation, o.ref_articulation = x["art_q"][:T, i, a], x["ref_art_q"][:T, i, a]
+            o.joint_type, o.part_mesh_path, o.joint = env.scene.objects[name].obj.joint, part_mesh, joint
+        objects.append(o)
     return Rollout(
         sequence=env.bank.names[seq],
         embodiment=env.embodiment.name,

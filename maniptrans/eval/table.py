@@ -17,11 +17,14 @@ COLUMNS: tuple[tuple[str, str, str], ...] = (
     ("E_t", "E_t (cm)", "{:.2f}"),
     ("E_j", "E_j (cm)", "{:.2f}"),
     ("E_ft", "E_ft (cm)", "{:.2f}"),
+    ("E_a", "E_a (deg/cm)", "{:.2f}"),
     ("SR_single", "SR single (%)", "{:.1f}"),
     ("SR_bimanual", "SR bimanual (%)", "{:.1f}"),
     ("rollouts", "Rollouts", "{}"),
 )
 MISSING = "-"
+#: columns shown only when asked for or when a row has a value (rigid-only tables keep their old shape)
+OPTIONAL = ("E_a",)
 
 
 def _cell(value, fmt: str) -> str:
@@ -30,11 +33,24 @@ def _cell(value, fmt: str) -> str:
     return fmt.format(value)
 
 
-def format_markdown(rows: Sequence[dict]) -> str:
-    """A Markdown table of summary rows (from :func:`maniptrans.eval.metrics.summarize`); NaN shows as ``-``."""
-    header = "| " + " | ".join(h for _, h, _ in COLUMNS) + " |"
-    rule = "|" + "|".join("---" if k == "method" else "---:" for k, _, _ in COLUMNS) + "|"
-    body = ["| " + " | ".join(_cell(r.get(k), f) for k, _, f in COLUMNS) + " |" for r in rows]
+def _has_value(rows: Sequence[dict], key: str) -> bool:
+    return any(_cell(r.get(key), "{}") != MISSING for r in rows)
+
+
+def format_markdown(rows: Sequence[dict], articulation: bool | None = None) -> str:
+    """A Markdown table of summary rows (from :func:`maniptrans.eval.metrics.summarize`); NaN shows as ``-``.
+
+    Args:
+        rows: the summary rows.
+        articulation: show the ``E_a`` column (deg for hinges, cm for slides); None shows it when a row has a
+            value. Pass True when any rollout had an articulated object, so that the tables of one run share their
+            columns even where no articulated rollout succeeded.
+    """
+    show = {k: (_has_value(rows, k) if articulation is None else articulation) for k in OPTIONAL}
+    columns = [c for c in COLUMNS if show.get(c[0], True)]
+    header = "| " + " | ".join(h for _, h, _ in columns) + " |"
+    rule = "|" + "|".join("---" if k == "method" else "---:" for k, _, _ in columns) + "|"
+    body = ["| " + " | ".join(_cell(r.get(k), f) for k, _, f in columns) + " |" for r in rows]
     return "\n".join([header, rule, *body])
 
 

@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from maniptrans.data.schema import Sequence as MotionSequence
-from maniptrans.eval.evaluate import evaluate_policy
+from maniptrans.eval.evaluate import ARTICULATION_NOTE, evaluate_policy
 from maniptrans.eval.metrics import score, summarize
 from maniptrans.eval.table import format_markdown, to_csv, write_text_atomic
 from maniptrans.export.dexmanipnet import write_rollouts
@@ -59,11 +59,13 @@ def write_report(
         rows_all.append(summarize(metrics, name, successful_only=False))
         episodes += [episode_record(r, m) for r, m in zip(method_rollouts, metrics, strict=True)]
         rollouts[name] = method_rollouts
+    articulated = any(o.articulated for rs in rollouts.values() for r in rs for o in r.objects)
     markdown = (
         "Errors over successful rollouts (the paper's convention):\n\n"
-        + format_markdown(rows)
+        + format_markdown(rows, articulated)
         + "\n\nErrors over all rollouts (frames until termination):\n\n"
-        + format_markdown(rows_all)
+        + format_markdown(rows_all, articulated)
+        + ("\n" + ARTICULATION_NOTE.rstrip("\n") if articulated else "")
     )
     files: dict[str, str] = {}
     main = next(iter(rollouts))
@@ -109,7 +111,8 @@ def write_report(
 
 def episode_record(rollout, m) -> dict:
     """One rollout and its :class:`~maniptrans.eval.metrics.RolloutMetrics` ``m`` as plain values: method, success,
-    errors, frames reached and what ended it (termination name and frame; empty when it reached the end)."""
+    errors (``E_a`` NaN without an articulated object), frames reached and what ended it (termination name and
+    frame; empty when it reached the end)."""
     return {
         "method": rollout.method,
         "sequence": rollout.sequence,
@@ -119,5 +122,5 @@ def episode_record(rollout, m) -> dict:
         "seq_len": int(rollout.seq_len),
         "failure": rollout.failure,
         "failure_frame": int(rollout.num_frames) if rollout.terminated else None,
-        **{k: float(getattr(m, k)) for k in ("E_r", "E_t", "E_j", "E_ft")},
+        **{k: float(getattr(m, k)) for k in ("E_r", "E_t", "E_j", "E_ft", "E_a")},
     }

@@ -29,7 +29,7 @@ log = logging.getLogger(__name__)
 
 def _rollout_metrics(m: RolloutMetrics) -> dict[str, Any]:
     """Scalars of a rollout's metrics for ``seq_info.json`` (NaN as null)."""
-    keys = ("E_r", "E_t", "E_j", "E_ft", "success", "terminated", "frames")
+    keys = ("E_r", "E_t", "E_j", "E_ft", "E_a", "success", "terminated", "frames")
     return {k: None if isinstance(v, float) and math.isnan(v) else v for k, v in ((k, getattr(m, k)) for k in keys)}
 
 
