@@ -14,6 +14,13 @@ references, human keypoints, each object's state and reference). ``state_manip_o
 object the hand manipulates: object 0 for a single hand; for two hands, object 0 for both when there is one
 object, and object 0 for the right hand and object 1 for the left when there are two.
 
+An articulated object ``k`` (a base and a part on one hinge or slide, issue #16) adds ``object<k>_articulation``
+``(T,)``, the simulated joint value of its part (rad for a hinge, m for a slide; low-pass filtered like the object
+state when the export is), and ``object<k>_ref_articulation`` ``(T,)``, its reference (never filtered); its joint
+type, part mesh and joint description are the group attributes ``object_joint_types``, ``object_part_mesh_paths``
+and ``object_joints`` (``""`` for a rigid object) and the ``joint_type``/``part_mesh_path``/``joint`` fields of its
+``seq_info.json`` entry. A file of rigid objects only has none of these.
+
 Files are written under a temporary name in their folder and renamed into place; the manifest lists a folder
 only once both files are in place (see ``manifest.py``).
 """
@@ -74,6 +81,11 @@ OBJECT_ARRAYS: dict[str, tuple[str, str, bool]] = {
     "state": ("state", "(T, 13)", True),
     "ref_pos": ("ref_pos", "(T, 3)", False),
     "ref_quat": ("ref_quat", "(T, 4)", False),
+}
+#: Per articulated object ``object<k>_<key>``: key -> (ObjectRollout field, shape, filtered).
+ARTICULATION_ARRAYS: dict[str, tuple[str, str, bool]] = {
+    "articulation": ("articulation", "(T,)", True),
+    "ref_articulation": ("ref_articulation", "(T,)", False),
 }
 _STATE_FIELDS = {"state", "joint_state"}  # (.., 13) states: quaternion-aware filtering
 
@@ -143,20 +155,21 @@ def primitive_from_description(description: str) -> str:
 
 
 # ------------------------------------------------------------------------------------------------ filter
-def filtered_keys(num_objects: int, tags: Iterable[str]) -> list[str]:
-    """The rollout-group keys the low-pass filter changes."""
+def filtered_keys(num_objects: int, tags: Iterable[str], articulated: Iterable[int] = ()) -> list[str]:
+    """The rollout-group keys the low-pass filter changes (``articulated``: indices of the articulated objects)."""
     keys = [f"{k}_{t}" for t in tags for k, (_, _, f) in HAND_ARRAYS.items() if f]
     keys += [f"state_manip_obj_{t}" for t in tags] if num_objects else []
     keys += [f"object{i}_{k}" for i in range(num_objects) for k, (_, _, f) in OBJECT_ARRAYS.items() if f]
+    keys += [f"object{i}_{k}" for i in articulated for k, (_, _, f) in ARTICULATION_ARRAYS.items() if f]
     return keys
 
 
 def filter_rollout(rollout: Rollout, alpha: float) -> Rollout:
     """The rollout as published with the low-pass filter (:mod:`maniptrans.export.filtering`).
 
-    Filtered: the simulated joint angles and velocities, root/body/object states (quaternions renormalised) and
-    the simulated keypoints and fingertips. Kept as they are: contact forces, actions, rewards, flags and every
-    reference array. The input is not modified.
+    Filtered: the simulated joint angles and velocities, root/body/object states (quaternions renormalised), the
+    simulated keypoints and fingertips, and an articulated object's simulated joint value (like its state). Kept as
+    they are: contact forces, actions, rewards, flags and every reference array. The input is not modified.
     """
     alpha = check_alpha(alpha)
     return _map_filtered(
@@ -171,7 +184,11 @@ def _map_filtered(rollout: Rollout, f) -> Rollout:
         for side, h in rollout.hands.items()
     }
     objects = [
-        dataclasses.replace(o, **{fld: f(fld, getattr(o, fld)) for fld, _, filt in OBJECT_ARRAYS.values() if filt})
+        dataclasses.replace(
+            o,
+            **{fld: f(fld, getattr(o, fld)) for fld, _, filt in OBJECT_ARRAYS.values() if filt},
+            **{fld: f(fld, getattr(o, fld)) for fld, _, filt in ARTICULATION_ARRAYS.values() if filt and o.articulated},
+        )
         for o in rollout.objects
     ]
     return dataclasses.replace(rollout, hands=hands, objects=objects)
@@ -215,6 +232,15 @@ def _check_rollout(r: Rollout, i: int, sides: list[str]) -> None:
     for k, o in enumerate(r.objects):
         for key, shape in {"state": (T, 13), "ref_pos": (T, 3), "ref_quat": (T, 4)}.items():
             need(f"object{k}_{key}", getattr(o, key), shape)
+        if o.articulated:
+            if o.ref_articulation is None:
+                raise ValueError(f"rollout {i}: object {k} ('{o.name}') has a joint value but no reference")
+            if o.joint_type not in ("hinge", "slide"):
+                raise ValueError(
+                    f"rollout {i}: object {k} ('{o.name}') has joint_type {o.joint_type!r}, expected 'hinge' or 'slide'"
+                )
+            for key in ARTICULATION_ARRAYS:
+                need(f"object{k}_{key}", getattr(o, key), (T,))
     if r.actions is not None:
         need("actions", r.actions, (T, None))
     if r.reward is not None:
@@ -254,6 +280,12 @@ def _write_group(g: h5py.Group, r: Rollout, index: int, success: bool, alpha: fl
     for k, o in enumerate(r.objects):
         for key, (fld, _, _) in OBJECT_ARRAYS.items():
             g.create_dataset(f"object{k}_{key}", data=np.asarray(getattr(o, fld)))
+        for key, (fld, _, _) in ARTICULATION_ARRAYS.items() if o.articulated else ():
+            g.create_dataset(f"object{k}_{key}", data=np.asarray(getattr(o, fld)))
+    if any(o.articulated for o in r.objects):  # rigid-only files have no articulation attributes
+        g.attrs["object_joint_types"] = _strings(o.joint_type for o in r.objects)
+        g.attrs["object_part_mesh_paths"] = _strings(o.part_mesh_path for o in r.objects)
+        g.attrs["object_joints"] = _strings(o.joint for o in r.objects)
     if r.reward is not None:
         g.create_dataset("reward", data=np.asarray(r.reward))
     if r.actions is not None:
@@ -263,6 +295,20 @@ def _write_group(g: h5py.Group, r: Rollout, index: int, success: bool, alpha: fl
 def _fsync(path: Path) -> None:
     with open(path, "rb+") as f:
         os.fsync(f.fileno())
+
+
+def _object_info(o: ObjectRollout) -> dict[str, Any]:
+    """An object's ``seq_info.json`` entry: name and mesh, and for an articulated object its joint type, part mesh
+    and joint description."""
+    info: dict[str, Any] = {"name": o.name, "mesh_path": o.mesh_path}
+    if o.articulated:
+        info.update({"joint_type": o.joint_type, "part_mesh_path": o.part_mesh_path, "joint": o.joint})
+    return info
+
+
+def _articulated(r: Rollout) -> list[int]:
+    """Indices of the rollout's articulated objects."""
+    return [k for k, o in enumerate(r.objects) if o.articulated]
 
 
 def sequence_info(
@@ -284,7 +330,7 @@ def sequence_info(
         "primitive": primitive,
         **{f"primitive_{t}": primitive for t in tags},
         "interaction_mode": interaction_mode(len(sides), len(r.objects)),
-        "objects": [{"name": o.name, "mesh_path": o.mesh_path} for o in r.objects],
+        "objects": [_object_info(o) for o in r.objects],
     }
     for t in tags:
         k = manipulated_object(t, len(sides), len(r.objects))
@@ -301,7 +347,7 @@ def sequence_info(
             "num_successful": int(sum(bool(s) for s in success_flags)),
             "num_failed": int(sum(not bool(s) for s in success_flags)),
             "filter_alpha": filter_alpha,
-            "filtered_keys": filtered_keys(len(r.objects), tags) if filter_alpha is not None else [],
+            "filtered_keys": filtered_keys(len(r.objects), tags, _articulated(r)) if filter_alpha is not None else [],
         }
     )
     return info
@@ -433,14 +479,22 @@ def _read_group(g: h5py.Group, where: str) -> Rollout:
         )
     names = _strs(g.attrs, "object_names", where)
     meshes = _strs(g.attrs, "object_mesh_paths", where)
-    objects = [
-        ObjectRollout(
+    articulated = "object_joint_types" in g.attrs
+    joint_types = _strs(g.attrs, "object_joint_types", where) if articulated else [""] * len(names)
+    part_meshes = _strs(g.attrs, "object_part_mesh_paths", where) if articulated else [""] * len(names)
+    joints = _strs(g.attrs, "object_joints", where) if articulated else [""] * len(names)
+    objects = []
+    for k, name in enumerate(names):
+        o = ObjectRollout(
             name=name,
             mesh_path=meshes[k],
             **{fld: _array(g, f"object{k}_{key}", shape, where) for key, (fld, shape, _) in OBJECT_ARRAYS.items()},
         )
-        for k, name in enumerate(names)
-    ]
+        if joint_types[k]:
+            for key, (fld, shape, _) in ARTICULATION_ARRAYS.items():
+                setattr(o, fld, _array(g, f"object{k}_{key}", shape, where))
+            o.joint_type, o.part_mesh_path, o.joint = joint_types[k], part_meshes[k], joints[k]
+        objects.append(o)
     return Rollout(
         sequence=str(_attr(g.attrs, "sequence", where)),
         embodiment=str(_attr(g.attrs, "embodiment", where)),

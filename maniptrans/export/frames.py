@@ -5,7 +5,8 @@ simulation to frame ``t + 1`` and the reward received there, so an episode gives
 
 - ``observation.state`` ``(N, D)`` float32: per hand in simulation order, joint angles ``q`` (rad) then the
   13-value root state (position m, wxyz quaternion, linear m/s and angular rad/s velocity); then the 13-value
-  state of every object. :attr:`FrameDataset.state_names` names each column.
+  state of every object, followed for an articulated object by its part's joint value (rad or m, ``<name>.joint``).
+  :attr:`FrameDataset.state_names` names each column.
 - ``action`` ``(N, A)`` float32: ``actions[t + 1]`` of the rollout (the policy's output in [-1, 1] units).
 - ``next.reward`` ``(N,)`` float32: ``reward[t + 1]``; ``next.done`` ``(N,)`` bool: true on an episode's last frame.
 - ``episode_index``, ``frame_index``, ``index`` ``(N,)`` int64; ``timestamp`` ``(N,)`` float32 (s, ``t / fps``).
@@ -30,7 +31,7 @@ def state_names(rollout: Rollout) -> list[str]:
         names += [f"{side}.q.{j}" for j in h.joint_names]
         names += [f"{side}.root.{c}" for c in STATE_COLUMNS]
     for o in rollout.objects:
-        names += [f"{o.name}.{c}" for c in STATE_COLUMNS]
+        names += [f"{o.name}.{c}" for c in STATE_COLUMNS] + [f"{o.name}.joint"] * o.articulated
     return names
 
 
@@ -39,7 +40,10 @@ def episode_state(rollout: Rollout) -> np.ndarray:
     parts = []
     for h in rollout.hands.values():
         parts += [np.asarray(h.q), np.asarray(h.state)]
-    parts += [np.asarray(o.state) for o in rollout.objects]
+    for o in rollout.objects:
+        parts.append(np.asarray(o.state))
+        if o.articulated:
+            parts.append(np.asarray(o.articulation)[:, None])
     return np.concatenate(parts, axis=-1).astype(np.float32)
 
 
