@@ -10,10 +10,10 @@ import warnings
 
 import numpy as np
 
-from maniptrans.eval.metrics import PAPER_CRITERIA, UNITS, quat_angle_deg
+from maniptrans.eval.metrics import ARTICULATION_UNITS, PAPER_CRITERIA, UNITS, articulation_scale, quat_angle_deg
 from maniptrans.eval.rollout import Rollout
 
-__all__ = ["SUCCESS_THRESHOLDS", "UNITS", "frame_errors", "running_mean"]
+__all__ = ["SUCCESS_THRESHOLDS", "UNITS", "articulation_unit", "frame_errors", "running_mean"]
 
 #: Success thresholds of REFERENCE.md section 9: E_r (deg), E_t (cm), E_j (cm), E_ft (cm).
 SUCCESS_THRESHOLDS: dict[str, float] = {
@@ -42,7 +42,8 @@ def frame_errors(rollout: Rollout) -> dict[str, np.ndarray]:
         ``{"E_ft": (T,), "E_j": (T,)}`` in cm: mean over fingertips (5 per hand, all hands) and over keypoint-map
         points (wrist included, all hands; non-finite points left out) of the distance to the reference; with
         objects also ``"E_t": (T,)`` cm and ``"E_r": (T,)`` deg, the mean over objects of the position error and
-        of the geodesic rotation angle.
+        of the geodesic rotation angle; with articulated objects also ``"E_a": (T,)``, the mean over them of
+        ``|theta - theta_ref|`` in deg (hinge) or cm (slide) (:func:`articulation_unit`).
     """
     hands = list(rollout.hands.values())
     out = {
@@ -54,7 +55,18 @@ def frame_errors(rollout: Rollout) -> dict[str, np.ndarray]:
         rot = np.stack([quat_angle_deg(o.state[:, 3:7], o.ref_quat) for o in rollout.objects], 1)
         out["E_t"] = 100.0 * pos.mean(1)
         out["E_r"] = rot.mean(1)
+    arts = [o for o in rollout.objects if o.articulated]
+    if arts:
+        d = [articulation_scale(o.joint_type) * np.abs(o.articulation - o.ref_articulation) for o in arts]
+        out["E_a"] = np.stack(d, 1).mean(1)
     return out
+
+
+def articulation_unit(rollout: Rollout) -> str:
+    """The unit of the rollout's ``E_a``: ``"deg"`` (hinges only), ``"cm"`` (slides only), ``"deg/cm"`` (both) or
+    ``""`` (no articulated object)."""
+    units = sorted({ARTICULATION_UNITS[o.joint_type] for o in rollout.objects if o.articulated}, reverse=True)
+    return "/".join(units) if units else ""
 
 
 def running_mean(x: np.ndarray) -> np.ndarray:

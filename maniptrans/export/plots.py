@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from maniptrans.atomic import temp_path
+from maniptrans.eval.metrics import ARTICULATION_UNITS, articulation_scale
 from maniptrans.eval.rollout import Rollout
 from maniptrans.export.frame_errors import SUCCESS_THRESHOLDS, UNITS, frame_errors
 
@@ -190,8 +191,10 @@ def plot_tracking_errors(
 
     Panels: object position error E_t (cm) and rotation error E_r (deg) when any rollout has objects, then
     keypoint error E_j (cm) and fingertip error E_ft (cm) (definitions: :func:`frame_errors`; thresholds:
-    REFERENCE.md section 9, 3 cm, 30 deg, 8 cm, 6 cm). x = the rollout's frame (control steps; frame 0 is the
-    reset). Each rollout is one line; a terminated one ends with a cross.
+    REFERENCE.md section 9, 3 cm, 30 deg, 8 cm, 6 cm), and when any rollout has an articulated object a last panel
+    of its part's joint value, simulated (solid) and reference (dashed, the same colour), in deg for a hinge and cm
+    for a slide. x = the rollout's frame (control steps; frame 0 is the reset). Each rollout is one line; a
+    terminated one ends with a cross.
 
     Args:
         rollouts: a rollout or a list of them.
@@ -213,9 +216,12 @@ def plot_tracking_errors(
         raise ValueError(f"plot_tracking_errors: {len(labels)} labels for {len(rollouts)} rollouts")
     errors = [frame_errors(r) for r in rollouts]
     keys = (["E_t", "E_r"] if any("E_t" in e for e in errors) else []) + ["E_j", "E_ft"]
-    fig, axes = _grid(len(keys), 2, panel)
+    articulated = any(o.articulated for r in rollouts for o in r.objects)
+    fig, axes = _grid(len(keys) + articulated, 2, panel)
     names = {"E_t": "object position", "E_r": "object rotation", "E_j": "keypoints", "E_ft": "fingertips"}
-    for ax, key in zip(axes, keys, strict=True):
+    if articulated:
+        _articulation_panel(axes[-1], rollouts, labels)
+    for ax, key in zip(axes[: len(keys)], keys, strict=True):
         for k, (r, e) in enumerate(zip(rollouts, errors, strict=True)):
             if key not in e:
                 continue
@@ -235,6 +241,39 @@ def plot_tracking_errors(
     fig.suptitle(title if title is not None else f"tracking errors: {', '.join(seqs)}", fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 0.96))
     return _save(fig, path)
+
+
+def _articulation_panel(ax, rollouts: list[Rollout], labels: Sequence[str] | None) -> None:
+    """Joint value of every articulated object of every rollout over its frames: simulated solid, reference dashed
+    (deg for a hinge, cm for a slide)."""
+    units, reference_labelled = set(), False
+    for k, r in enumerate(rollouts):
+        arts = [o for o in r.objects if o.articulated]
+        for o in arts:
+            scale = articulation_scale(o.joint_type)
+            units.add(ARTICULATION_UNITS[o.joint_type])
+            label = labels[k] if labels else _label(r, rollouts)
+            label += f" {o.name}" if len(arts) > 1 else ""
+            x = np.arange(len(o.articulation))
+            (line,) = ax.plot(x, scale * np.asarray(o.articulation), lw=1.3, label=label)
+            ax.plot(
+                x,
+                scale * np.asarray(o.ref_articulation),
+                ls="--",
+                lw=1.0,
+                color=line.get_color(),
+                label=None if reference_labelled else "reference",
+            )
+            reference_labelled = True
+            if r.terminated and len(x):
+                ax.plot([x[-1]], [scale * o.articulation[-1]], "x", color=line.get_color(), ms=7)
+    unit = "/".join(sorted(units, reverse=True))  # deg, cm or deg/cm
+    ax.set_title(f"articulation: joint value, simulated vs reference ({unit})", fontsize=9)
+    ax.set_xlabel("frame", fontsize=8)
+    ax.set_ylabel(unit, fontsize=8)
+    ax.tick_params(labelsize=7)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
 
 
 def plot_error_cdf(

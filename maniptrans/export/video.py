@@ -12,6 +12,11 @@ run (no physics). Two kinds of extra drawing:
 - The human keypoints are **user geoms** (``mjvGeom`` spheres and capsules appended to the scene after
   ``update_scene``): they change length every frame (bones), which fixed-size model geoms cannot.
 
+An articulated object (a base and a part on one hinge or slide) is built as in the simulation; each frame sets its
+joint's ``qpos`` from the rollout's ``articulation`` too, so the part moves as simulated. Its ghost is two mocap
+bodies, the base at the reference pose and the part at the forward kinematics of that pose and the reference joint
+value (:meth:`~maniptrans.data.articulated.ArticulatedObject.part_pose`).
+
 MP4 encoding uses PyAV (FFmpeg's libraries ship inside its wheels; no system package). H.264 in ``yuv420p`` needs
 even width and height.
 """
@@ -20,18 +25,20 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
+from types import SimpleNamespace
 
 import mujoco
 import numpy as np
 
 from maniptrans.atomic import temp_path
 from maniptrans.config import ObjectsConfig, SimConfig
+from maniptrans.data.articulated import ArticulatedObject, articulated_object_of, parse_joint
 from maniptrans.data.objects import RigidObject, object_mesh
 from maniptrans.embodiments import Embodiment
-from maniptrans.eval.rollout import Rollout
-from maniptrans.export.frame_errors import frame_errors, running_mean
+from maniptrans.eval.rollout import ObjectRollout, Rollout
+from maniptrans.export.frame_errors import articulation_unit, frame_errors, running_mean
 from maniptrans.export.render import make_renderer
 from maniptrans.sim.scene import build_scene
 
@@ -54,9 +61,13 @@ class RenderModel:
         data: its data.
         qpos_root: per side, the ``(7,)`` qpos addresses of the hand's free joint.
         qpos_joints: per side, ``{joint name: qpos address}``.
-        qpos_objects: per object name, the ``(7,)`` qpos addresses of its free joint.
+        qpos_objects: per object name, the ``(7,)`` qpos addresses of its free joint (an articulated object's base).
         ghost_mocap: per object name, the ghost body's mocap index.
         ghost_body: per object name, the ghost body id.
+        qpos_articulation: per articulated object name, the qpos address of its part's joint.
+        articulated: per articulated object name, the object (its joint, for the ghost part's pose).
+        ghost_part_mocap: per articulated object name, the mocap index of its part's ghost.
+        ghost_part_body: per articulated object name, the body id of its part's ghost.
     """
 
     model: mujoco.MjModel
@@ -66,44 +77,90 @@ class RenderModel:
     qpos_objects: dict[str, np.ndarray]
     ghost_mocap: dict[str, int]
     ghost_body: dict[str, int]
+    qpos_articulation: dict[str, int] = field(default_factory=dict)
+    articulated: dict[str, ArticulatedObject] = field(default_factory=dict)
+    ghost_part_mocap: dict[str, int] = field(default_factory=dict)
+    ghost_part_body: dict[str, int] = field(default_factory=dict)
 
 
-def rollout_objects(rollout: Rollout, objects_cfg: ObjectsConfig | None = None) -> list[RigidObject]:
-    """The rollout's objects as scene objects (meshes from ``mesh_path``, convex parts as in the simulation).
+def rollout_objects(
+    rollout: Rollout, objects_cfg: ObjectsConfig | None = None
+) -> list[RigidObject | ArticulatedObject]:
+    """The rollout's objects as scene objects (meshes from ``mesh_path``, convex parts as in the simulation; an
+    articulated object from its ``mesh_path``, ``part_mesh_path`` and ``joint``, as the simulation builds it).
 
     Raises:
-        ValueError: an object without a ``mesh_path`` (pass the scene's objects to :func:`render_rollout` instead).
+        ValueError: an object without a ``mesh_path``, or an articulated one without its part mesh or joint (pass
+            the scene's objects to :func:`render_rollout` instead).
     """
     c = objects_cfg or ObjectsConfig()
     for o in rollout.objects:
-        if not o.mesh_path:
+        if not o.mesh_path or (o.articulated and not (o.part_mesh_path and o.joint)):
+            what = "part_mesh_path or joint" if o.mesh_path else "mesh_path"
             raise ValueError(
-                f"rollout '{rollout.sequence}': object '{o.name}' has no mesh_path; record it with the sequences "
+                f"rollout '{rollout.sequence}': object '{o.name}' has no {what}; record it with the sequences "
                 "(record_rollouts(..., sequences=...)) or pass objects= to render_rollout"
             )
+    asset = {
+        "max_hulls": c.max_hulls,
+        "threshold": c.threshold,
+        "max_hull_vertices": c.max_hull_vertices,
+        "density": c.density,
+        "max_mass": c.max_mass,
+    }
     return [
-        RigidObject.from_mesh(
-            o.name, object_mesh(o.mesh_path), None, c.max_hulls, c.threshold, c.max_hull_vertices, c.density, c.max_mass
-        )
+        _articulated_object(o, asset)
+        if o.articulated
+        else RigidObject.from_mesh(o.name, object_mesh(o.mesh_path), None, **asset)
         for o in rollout.objects
     ]
+
+
+def _articulated_object(o: ObjectRollout, asset: dict) -> ArticulatedObject:
+    """The scene object of an articulated record, built by the simulation's own
+    :func:`~maniptrans.data.articulated.articulated_object_of` from the record's meshes and joint."""
+    spec = parse_joint(o.joint, f"rollout object '{o.name}'")
+    if o.joint_type and spec["type"] != o.joint_type:
+        raise ValueError(f"rollout object '{o.name}': joint_type {o.joint_type!r} but its joint is {spec['type']!r}")
+    traj = SimpleNamespace(
+        name=o.name, mesh_path=o.mesh_path, part_mesh_path=o.part_mesh_path, joint=o.joint, mass=float("nan")
+    )
+    return articulated_object_of(traj, **asset)
+
+
+def _add_ghost(spec: mujoco.MjSpec, name: str, obj: RigidObject, alpha: float) -> None:
+    """A non-colliding, massless mocap body ``name`` with ``obj``'s convex parts (meshes ``<obj.name>/hull<i>``)."""
+    body = spec.worldbody.add_body(name=name, mocap=True)
+    for i in range(len(obj.hulls)):
+        body.add_geom(
+            name=f"{name}/hull{i}",
+            type=mujoco.mjtGeom.mjGEOM_MESH,
+            meshname=f"{obj.name}/hull{i}",
+            contype=0,
+            conaffinity=0,
+            mass=0.0,
+            density=0.0,
+            rgba=[0.35, 0.6, 0.35, alpha],
+            group=1,
+        )
 
 
 def build_render_model(
     embodiment: Embodiment,
     sides: Sequence[str],
-    objects: Sequence[RigidObject] = (),
+    objects: Sequence[RigidObject | ArticulatedObject] = (),
     sim: SimConfig | None = None,
     ghost: bool = True,
     ghost_alpha: float = 0.3,
     hand_alpha: float = 1.0,
 ) -> RenderModel:
-    """The scene of the simulation with a translucent, non-colliding ghost (mocap body) per object.
+    """The scene of the simulation with a translucent, non-colliding ghost (mocap body) per object (two for an
+    articulated object: its base and its part).
 
     Args:
         embodiment: the hand plugin.
         sides: hands, e.g. ``("right",)``.
-        objects: the scene's objects (see :func:`rollout_objects`).
+        objects: the scene's objects, rigid or articulated (see :func:`rollout_objects`).
         sim: physics settings the scene was built with (table size, hull caps); defaults when None.
         ghost: add the ghosts.
         ghost_alpha: their opacity.
@@ -114,20 +171,13 @@ def build_render_model(
     """
     scene = build_scene(embodiment, tuple(sides), list(objects), sim)
     spec = scene.spec
+    articulated = {o.name: o for o in objects if isinstance(o, ArticulatedObject)}
     for obj in objects if ghost else ():
-        body = spec.worldbody.add_body(name=f"{GHOST_PREFIX}{obj.name}", mocap=True)
-        for i in range(len(obj.hulls)):
-            body.add_geom(
-                name=f"{GHOST_PREFIX}{obj.name}/hull{i}",
-                type=mujoco.mjtGeom.mjGEOM_MESH,
-                meshname=f"{obj.name}/hull{i}",
-                contype=0,
-                conaffinity=0,
-                mass=0.0,
-                density=0.0,
-                rgba=[0.35, 0.6, 0.35, ghost_alpha],
-                group=1,
-            )
+        if obj.name in articulated:
+            _add_ghost(spec, f"{GHOST_PREFIX}{obj.name}", obj.base, ghost_alpha)
+            _add_ghost(spec, f"{GHOST_PREFIX}{obj.part.name}", obj.part, ghost_alpha)
+        else:
+            _add_ghost(spec, f"{GHOST_PREFIX}{obj.name}", obj, ghost_alpha)
     model = spec.compile()
     qpos_root, qpos_joints = {}, {}
     for side in sides:
@@ -144,12 +194,28 @@ def build_render_model(
         qpos_objects[obj.name] = np.arange(adr, adr + 7)
     ghost_body = {o.name: model.body(f"{GHOST_PREFIX}{o.name}").id for o in objects if ghost}
     ghost_mocap = {n: int(model.body_mocapid[b]) for n, b in ghost_body.items()}
-    return RenderModel(model, mujoco.MjData(model), qpos_root, qpos_joints, qpos_objects, ghost_mocap, ghost_body)
+    # the scene's own joint addresses: the ghosts are mocap bodies (no joints), so recompiling moves no qpos
+    qpos_articulation = {n: int(scene.objects[n].joint_qpos) for n in articulated}
+    ghost_part_body = {n: model.body(f"{GHOST_PREFIX}{o.part.name}").id for n, o in articulated.items() if ghost}
+    ghost_part_mocap = {n: int(model.body_mocapid[b]) for n, b in ghost_part_body.items()}
+    return RenderModel(
+        model,
+        mujoco.MjData(model),
+        qpos_root,
+        qpos_joints,
+        qpos_objects,
+        ghost_mocap,
+        ghost_body,
+        qpos_articulation,
+        articulated,
+        ghost_part_mocap,
+        ghost_part_body,
+    )
 
 
 def set_frame(rm: RenderModel, rollout: Rollout, i: int) -> None:
-    """Put frame ``i`` of the rollout into ``rm.data`` (hands, objects, ghosts at the reference) and run the
-    kinematics (``mj_kinematics`` + ``mj_camlight``; no physics).
+    """Put frame ``i`` of the rollout into ``rm.data`` (hands, objects and their parts' joints, ghosts at the
+    reference) and run the kinematics (``mj_kinematics`` + ``mj_camlight``; no physics).
 
     Raises:
         KeyError: the rollout names a side, joint or object the render model lacks.
@@ -168,12 +234,28 @@ def set_frame(rm: RenderModel, rollout: Rollout, i: int) -> None:
         if o.name not in rm.qpos_objects:
             raise KeyError(f"rollout object '{o.name}' is not in the render model (has {sorted(rm.qpos_objects)})")
         d.qpos[rm.qpos_objects[o.name]] = o.state[i, :7]
+        if o.name in rm.qpos_articulation and o.articulated:
+            d.qpos[rm.qpos_articulation[o.name]] = o.articulation[i]
         if o.name in rm.ghost_mocap:
             m = rm.ghost_mocap[o.name]
             d.mocap_pos[m] = o.ref_pos[i]
             d.mocap_quat[m] = o.ref_quat[i]
+        if o.name in rm.ghost_part_mocap and o.ref_articulation is not None:
+            m = rm.ghost_part_mocap[o.name]
+            d.mocap_pos[m], d.mocap_quat[m] = _part_pose(rm.articulated[o.name], o, i)
     mujoco.mj_kinematics(rm.model, d)
     mujoco.mj_camlight(rm.model, d)
+
+
+def _part_pose(obj: ArticulatedObject, o: ObjectRollout, i: int) -> tuple[np.ndarray, np.ndarray]:
+    """The reference pose ``(pos (3,), quat wxyz (4,))`` of an articulated object's part at frame ``i``."""
+    rot = np.zeros(9)
+    quat = np.asarray(o.ref_quat[i], dtype=np.float64)
+    mujoco.mju_quat2Mat(rot, quat / np.linalg.norm(quat))
+    pos, part_rot = obj.part_pose(o.ref_pos[i], rot.reshape(3, 3), float(o.ref_articulation[i]))
+    part_quat = np.zeros(4)
+    mujoco.mju_mat2Quat(part_quat, np.ascontiguousarray(part_rot).ravel())
+    return pos, part_quat
 
 
 def add_skeleton(
@@ -375,6 +457,8 @@ def _overlay_lines(rollout: Rollout, i: int, T: int, so_far: dict[str, np.ndarra
     errs = f"E_ft {so_far['E_ft'][i]:.2f} cm"
     if "E_t" in so_far:
         errs += f"  E_t {so_far['E_t'][i]:.2f} cm  E_r {so_far['E_r'][i]:.1f} deg"
+    if "E_a" in so_far:
+        errs += f"  E_a {so_far['E_a'][i]:.1f} {articulation_unit(rollout)}"
     lines.append(errs + " (so far)")
     return lines
 
@@ -450,7 +534,7 @@ def render_rollout(
     hand_alpha: float | None = None,
     overlay: bool = True,
     sim: SimConfig | None = None,
-    objects: Sequence[RigidObject] | None = None,
+    objects: Sequence[RigidObject | ArticulatedObject] | None = None,
     objects_cfg: ObjectsConfig | None = None,
     max_frames: int | None = None,
     azimuth: float = 160.0,
@@ -475,9 +559,11 @@ def render_rollout(
         ghost_alpha: the ghost's opacity.
         hand_alpha: the robot hands' opacity; default 0.5 with ``keypoints="over"`` (the skeleton shows through),
             else 1.
-        overlay: text at the top left: sequence, method, frame index, E_ft (and E_t, E_r) averaged so far.
+        overlay: text at the top left: sequence, method, frame index, E_ft (and E_t, E_r; E_a with an articulated
+            object) averaged so far.
         sim: the simulation's physics settings (table size, hull caps), defaults when None.
-        objects: the scene's objects; default built from the rollout's ``mesh_path``s (:func:`rollout_objects`).
+        objects: the scene's objects; default built from the rollout's ``mesh_path``s (and an articulated object's
+            ``part_mesh_path`` and ``joint``; :func:`rollout_objects`).
         objects_cfg: settings for building them (convex decomposition), defaults when None.
         max_frames: render at most this many frames.
         azimuth: for ``camera="auto"``.
