@@ -177,6 +177,6 @@ def test_evaluate_stage_defaults_on_the_bundled_samples(tmp_path):
     )
     table = list(csv.DictReader((run_dir / "table.csv").open()))
     assert [r["method"] for r in table] == ["retarget_only"]
-    assert table[0]["single"] == "1" and table[0]["bimanual"] == "1"
+    assert table[0]["single"] == "1" and table[0]["bimanual"] == "2"
     per = {r["sequence"] for r in csv.DictReader((run_dir / "rollouts.csv").open())}
-    assert per == {"grasp_lift_box", "bimanual_lift"}
+    assert per == {"grasp_lift_box", "bimanual_lift", "box_lid_open"}  # the articulated sample too (issue #16)
