@@ -489,7 +489,9 @@ class SyntheticDataConfig(DataConfig):
     seed: int = 0
     sides: list[str] = field(default_factory=lambda: ["right"])  # hand_only: which sides
     # hand_object task mix: single (one hand, one object), bimanual_lift (two hands, one large object),
-    # bimanual_two (two hands, one object each), handover
+    # bimanual_two (two hands, one object each), handover; articulated: box_lid_open (one hand holds a box, the
+    # other opens its lid), laptop_open (one hand opens a laptop), bottle_cap (one hand holds a bottle, the other
+    # twists its cap)
     tasks: list[str] = field(default_factory=lambda: ["single"])
     shapes: list[str] = field(default_factory=lambda: ["box", "cylinder", "sphere"])
 

@@ -50,6 +50,8 @@ __all__ = [
     "PALM",
     "SHAPES",
     "SIDES",
+    "ALL_TASKS",
+    "ARTICULATED_TASKS",
     "TASKS",
     "TASK_PLANS",
     "WORKSPACE",
@@ -82,7 +84,11 @@ TASK_PLANS = {
     "laptop_open": laptop_task,
     "bottle_cap": bottle_cap_task,
 }
-TASKS = tuple(TASK_PLANS)
+#: the tasks on articulated objects (a base and a hinged part, :mod:`maniptrans.data.synthetic.articulated`)
+ARTICULATED_TASKS = ("box_lid_open", "laptop_open", "bottle_cap")
+#: the tasks on rigid objects
+TASKS = tuple(t for t in TASK_PLANS if t not in ARTICULATED_TASKS)
+ALL_TASKS = tuple(TASK_PLANS)
 
 
 # --------------------------------------------------------------------------------------------- assembly
@@ -130,7 +136,8 @@ def hand_object_sequence(
     sides: tuple[str, ...] = ("right",),
     name: str = "hand_object",
 ) -> tuple[Sequence, SequenceInfo]:
-    """One hand-object sequence of ``task`` (see :data:`TASKS`) with objects drawn from ``shapes``.
+    """One hand-object sequence of ``task`` (see :data:`TASKS` and :data:`ARTICULATED_TASKS`) with objects drawn
+    from ``shapes`` (the articulated tasks make their own objects).
 
     ``sides`` picks the hand of ``single`` and the giver of ``handover`` (at random among them); the bimanual
     tasks always use both hands. Phase times are fractions of ``seconds``: 3-6 s give human-like speeds (peak
@@ -142,7 +149,7 @@ def hand_object_sequence(
     Raises:
         ValueError: unknown task, shape or side.
     """
-    _check(task, TASKS, "task")
+    _check(task, ALL_TASKS, "task")
     for s in shapes:
         _check(s, SHAPES, "object shape")
     for s in sides:
@@ -188,7 +195,7 @@ def generate(cfg: SyntheticDataConfig) -> list[Sequence]:
     if cfg.num_sequences < 1 or cfg.seconds <= 0:
         raise ValueError(f"need num_sequences >= 1 and seconds > 0, got {cfg.num_sequences} and {cfg.seconds}")
     sides, tasks, shapes = tuple(cfg.sides), tuple(cfg.tasks), tuple(cfg.shapes)
-    for values, options, what in ((sides, SIDES, "side"), (tasks, TASKS, "task"), (shapes, SHAPES, "object shape")):
+    for values, options, what in ((sides, SIDES, "side"), (tasks, ALL_TASKS, "task"), (shapes, SHAPES, "object shape")):
         if not values:
             raise ValueError(f"the synthetic data config lists no {what}")
         for v in values:
