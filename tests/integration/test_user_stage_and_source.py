@@ -43,7 +43,7 @@ def test_a_stage_and_a_source_from_yaml_and_a_function(tmp_path, monkeypatch):
     proc = run_app([*base, "stage.greeting=hi", f"hydra.run.dir={tmp_path / 'run'}"], cwd=tmp_path)
     assert "greeting: hi" in proc.stdout
     result = json.loads((tmp_path / "run" / "result.json").read_text())
-    assert result == {"sequences": ["bimanual_lift", "box_lid_open"], "frames": [241, 85]}  # the first two samples
+    assert result == {"sequences": ["bimanual_lift", "box_lid_open"], "frames": [241, 90]}  # the first two samples
     proc = run_app([*base, "data.options.limit=1", f"hydra.run.dir={tmp_path / 'one'}"], cwd=tmp_path)
     assert json.loads((tmp_path / "one" / "result.json").read_text())["sequences"] == ["bimanual_lift"]
     # a misspelled function fails before anything runs, naming the key

@@ -92,9 +92,10 @@ def _part(base: ObjectPlan, prim: Primitive, axis, anchor, centre, rng, times, a
 
 
 #: phase times (fractions of the duration) of the hand on the part: pre-grasp, grasp, closed, released, end
-PART_HAND = {"pre": 0.14, "grasp": 0.24, "closed": 0.30, "place": 0.80, "released": 0.86, "end": 1.0}
+#: (the reach takes a quarter of the clip: at 4 s its peak wrist speed is about 1 m/s, as a person's)
+PART_HAND = {"pre": 0.24, "grasp": 0.32, "closed": 0.38, "place": 0.84, "released": 0.90, "end": 1.0}
 #: the holding hand on the base: it grasps first and lets go last
-BASE_HAND = {"pre": 0.10, "grasp": 0.18, "closed": 0.24, "place": 0.86, "released": 0.92, "end": 1.0}
+BASE_HAND = {"pre": 0.18, "grasp": 0.26, "closed": 0.32, "place": 0.90, "released": 0.95, "end": 1.0}
 
 
 def _lip_pinch(axis_up: torch.Tensor, front: torch.Tensor, depth: float = 0.012) -> GraspSpec:
@@ -112,7 +113,7 @@ def box_lid_task(gen: torch.Generator, seconds: float, pick, sides, shapes):
     t = _times(PART_HAND, seconds)
     opened = math.radians(_u(gen, 70.0, 95.0))
     span = t["place"] - t["closed"]
-    times = [0.0, t["closed"] + 0.05 * span, t["closed"] + 0.45 * span, t["closed"] + 0.6 * span, t["place"]]
+    times = [0.0, t["closed"] + 0.05 * span, t["closed"] + 0.55 * span, t["closed"] + 0.68 * span, t["place"]]
     # the hinge runs along the back top edge (+y); the lid overhangs the front (-y) by 3 cm, so a thumb fits under
     part = _part(
         base,
@@ -147,7 +148,7 @@ def laptop_task(gen: torch.Generator, seconds: float, pick, sides, shapes):
     sx = 1.0 if side == "right" else -1.0
     pos, quat = rest_pose(base_prim, (sx * _u(gen, 0.0, 0.04), _u(gen, 0.06, 0.10)), _u(gen, -0.25, 0.25))
     base = _static("object", base_prim, pos, quat, seconds)
-    t = _times({**PART_HAND, "place": 0.74, "released": 0.82}, seconds)
+    t = _times({**PART_HAND, "place": 0.78, "released": 0.86}, seconds)
     opened = math.radians(_u(gen, 95.0, 110.0))
     times = [0.0, t["closed"] + 0.02 * seconds, t["place"] - 0.05 * seconds, t["place"]]
     part = _part(
