@@ -98,14 +98,20 @@ PART_HAND = {"pre": 0.24, "grasp": 0.32, "closed": 0.38, "place": 0.84, "release
 BASE_HAND = {"pre": 0.18, "grasp": 0.26, "closed": 0.32, "place": 0.90, "released": 0.95, "end": 1.0}
 
 
-def _lip_pinch(axis_up: torch.Tensor, front: torch.Tensor, depth: float = 0.012) -> GraspSpec:
-    """A pinch of a plate's front lip: palm towards ``-front``, index and middle on top, the thumb under it."""
-    return GraspSpec("wrap", front, axis_up, depth=depth, fingers=2)
+#: the lip pinches reach over the lip at 45 degrees, the forearm well above the table (a robot hand's housing
+#: below the wrist would otherwise sit in it)
+LIP_PITCH = math.radians(45.0)
+
+
+def _lip_pinch(axis_up: torch.Tensor, front: torch.Tensor, depth: float = 0.012, pitch: float = 0.0) -> GraspSpec:
+    """A pinch of a plate's front lip: index and middle on the ``axis_up`` side, the thumb on the other, the palm
+    towards ``-front`` with the fingers tilted ``pitch`` (rad) from ``axis_up`` towards the plate."""
+    return GraspSpec("wrap", front, axis_up, depth=depth, fingers=2, pitch=pitch)
 
 
 def box_lid_task(gen: torch.Generator, seconds: float, pick, sides, shapes):
     """The left hand holds the box flat from its side; the right hand opens its lid, holds it, closes it."""
-    bx, by, bz = _u(gen, 0.16, 0.22), _u(gen, 0.11, 0.15), _u(gen, 0.07, 0.10)
+    bx, by, bz = _u(gen, 0.16, 0.22), _u(gen, 0.11, 0.15), _u(gen, 0.10, 0.14)
     lid = Primitive("box", (round(bx, 4), round(by + 0.03, 4), 0.012))
     base_prim = Primitive("box", (round(bx, 4), round(by, 4), round(bz, 4)))
     pos, quat = rest_pose(base_prim, (_u(gen, -0.03, 0.03), _u(gen, 0.04, 0.10)), _u(gen, -0.3, 0.3))
@@ -128,7 +134,7 @@ def box_lid_task(gen: torch.Generator, seconds: float, pick, sides, shapes):
     right = _pick_place_plan(
         "right",
         part,
-        _lip_pinch(torch.tensor([0.0, 0.0, 1.0]), torch.tensor([0.0, -1.0, 0.0])),
+        _lip_pinch(torch.tensor([0.0, 0.0, 1.0]), torch.tensor([0.0, -1.0, 0.0]), pitch=LIP_PITCH),
         gen,
         t,
         _home("right", gen),
@@ -162,7 +168,7 @@ def laptop_task(gen: torch.Generator, seconds: float, pick, sides, shapes):
         angles=[0.0, 0.0, opened, opened],
     )
     # fingertips under the screen's front lip, the thumb on top (the base leaves no room for a thumb underneath)
-    spec = _lip_pinch(torch.tensor([0.0, 0.0, -1.0]), torch.tensor([0.0, -1.0, 0.0]))
+    spec = _lip_pinch(torch.tensor([0.0, 0.0, -1.0]), torch.tensor([0.0, -1.0, 0.0]), pitch=LIP_PITCH)
     plan = _pick_place_plan(side, part, spec, gen, t, _home(side, gen))
     return [plan], [base, part], f"laptop_open: {side} hand opens a laptop by {math.degrees(opened):.0f} deg"
 

@@ -31,6 +31,8 @@ class GraspSpec:
         fingers: wrap: how many of index, middle, ring, pinky touch (1-4); press: all do.
         avoid: ``(P, 3)`` world points (another hand) to keep at least 2 cm away from, or None.
         table: keep the hand above the table (the object rests on it at grasp time).
+        pitch: wrap: tilt (rad) of the initial wrist pose's fingers from ``axis`` towards the object, about the
+            hand's lateral axis (a lid's lip pinched with the fingers reaching over it, not pointing straight up).
     """
 
     mode: str
@@ -40,6 +42,7 @@ class GraspSpec:
     fingers: int = 4
     avoid: torch.Tensor | None = None
     table: bool = True
+    pitch: float = 0.0
 
 
 @dataclass
@@ -195,6 +198,8 @@ def _solve_grasp(side, prim, obj_pos, obj_quat, spec, gen, candidates, iters) ->
     R_o = quat_to_matrix(obj_quat)
     n_w, a_w = R_o @ spec.normal, R_o @ spec.axis
     R0 = wrist_frame(side, -n_w, a_w)
+    if spec.pitch:  # fingers a_w tilted towards the palm's side -n_w, about a_w x (-n_w)
+        R0 = rotvec_matrix(torch.nn.functional.normalize(torch.linalg.cross(a_w, -n_w), dim=0) * spec.pitch) @ R0
     lo, hi = mano_hand(side).joint_limits.unbind(-1)
     K = candidates
     if spec.mode == "wrap":
