@@ -101,6 +101,9 @@ BASE_HAND = {"pre": 0.18, "grasp": 0.26, "closed": 0.32, "place": 0.90, "release
 #: the lip pinches reach over the lip at 45 degrees, the forearm well above the table (a robot hand's housing
 #: below the wrist would otherwise sit in it)
 LIP_PITCH = math.radians(45.0)
+#: a box lid's lip (m) beyond the box's front, and how far from its edge the pinch holds it: a 1.2 cm pinch of a 3 cm
+#: lip let the lid slip out of the Inspire's thumb mid-swing (tip errors of 1.5 cm are the hand's norm)
+LID_OVERHANG, LID_PINCH = 0.04, 0.02
 
 
 def _lip_pinch(axis_up: torch.Tensor, front: torch.Tensor, depth: float = 0.012, pitch: float = 0.0) -> GraspSpec:
@@ -112,7 +115,7 @@ def _lip_pinch(axis_up: torch.Tensor, front: torch.Tensor, depth: float = 0.012,
 def box_lid_task(gen: torch.Generator, seconds: float, pick, sides, shapes):
     """The left hand holds the box flat from its side; the right hand opens its lid, holds it, closes it."""
     bx, by, bz = _u(gen, 0.16, 0.22), _u(gen, 0.11, 0.15), _u(gen, 0.10, 0.14)
-    lid = Primitive("box", (round(bx, 4), round(by + 0.03, 4), 0.012))
+    lid = Primitive("box", (round(bx, 4), round(by + LID_OVERHANG, 4), 0.012))
     base_prim = Primitive("box", (round(bx, 4), round(by, 4), round(bz, 4)))
     pos, quat = rest_pose(base_prim, (_u(gen, -0.03, 0.03), _u(gen, 0.04, 0.10)), _u(gen, -0.3, 0.3))
     base = _static("object", base_prim, pos, quat, seconds)
@@ -120,13 +123,13 @@ def box_lid_task(gen: torch.Generator, seconds: float, pick, sides, shapes):
     opened = math.radians(_u(gen, 70.0, 95.0))
     span = t["place"] - t["closed"]
     times = [0.0, t["closed"] + 0.05 * span, t["closed"] + 0.55 * span, t["closed"] + 0.68 * span, t["place"]]
-    # the hinge runs along the back top edge (+y); the lid overhangs the front (-y) by 3 cm, so a thumb fits under
+    # the hinge runs along the back top edge (+y); the lid overhangs the front (-y), so a thumb fits under
     part = _part(
         base,
         lid,
         axis=[-1.0, 0.0, 0.0],
         anchor=[0.0, by / 2, bz / 2],
-        centre=[0.0, -0.015, bz / 2 + 0.006],
+        centre=[0.0, -LID_OVERHANG / 2, bz / 2 + 0.006],
         rng=(0.0, math.radians(120.0)),
         times=times,
         angles=[0.0, 0.0, opened, opened, 0.02],
@@ -134,7 +137,7 @@ def box_lid_task(gen: torch.Generator, seconds: float, pick, sides, shapes):
     right = _pick_place_plan(
         "right",
         part,
-        _lip_pinch(torch.tensor([0.0, 0.0, 1.0]), torch.tensor([0.0, -1.0, 0.0]), pitch=LIP_PITCH),
+        _lip_pinch(torch.tensor([0.0, 0.0, 1.0]), torch.tensor([0.0, -1.0, 0.0]), depth=LID_PINCH, pitch=LIP_PITCH),
         gen,
         t,
         _home("right", gen),
