@@ -177,14 +177,31 @@ def _link_mesh(link, folder: Path, where: str) -> trimesh.Trimesh:
     return trimesh.util.concatenate(parts)
 
 
-def from_urdf(path: str | Path, name: str = "object", **objects_cfg) -> ArticulatedObject:
-    """A URDF with two links and one revolute/prismatic/continuous joint (fixed joints are not followed).
+@dataclass
+class UrdfParts:
+    """A two-link URDF's geometry and joint, before decomposition: ``base_mesh`` and ``part_mesh`` (the part in
+    the base frame at joint value 0), and the joint's ``kind``, ``axis``, ``anchor`` (base frame) and ``range``."""
+
+    base_mesh: trimesh.Trimesh
+    part_mesh: trimesh.Trimesh
+    kind: str
+    axis: np.ndarray
+    anchor: np.ndarray
+    range: tuple[float, float]
+
+
+def read_urdf(path: str | Path) -> UrdfParts:
+    """The geometry and joint of a URDF with two links and one revolute/prismatic/continuous joint (fixed joints
+    are not followed).
 
     Raises:
         ValueError: any other structure, geometry or joint type (the message names the file and the element).
     """
     path = Path(path)
-    root = ET.parse(path).getroot()
+    try:
+        root = ET.parse(path).getroot()
+    except (ET.ParseError, OSError) as e:
+        raise ValueError(f"{path}: not a readable URDF ({e})") from None
     links = {lk.get("name"): lk for lk in root.findall("link")}
     joints = [j for j in root.findall("joint") if j.get("type") != "fixed"]
     if len(links) != 2 or len(joints) != 1:
@@ -210,7 +227,13 @@ def from_urdf(path: str | Path, name: str = "object", **objects_cfg) -> Articula
     base_mesh = _link_mesh(links[parent], path.parent, str(path))
     part_mesh = _link_mesh(links[child], path.parent, str(path))
     part_mesh.apply_transform(T)  # into the base frame at joint value 0
-    return from_meshes(name, base_mesh, part_mesh, kind, axis, T[:3, 3], rng, **objects_cfg)
+    return UrdfParts(base_mesh, part_mesh, kind, axis, T[:3, 3], rng)
+
+
+def from_urdf(path: str | Path, name: str = "object", **objects_cfg) -> ArticulatedObject:
+    """An articulated object from a two-link URDF (:func:`read_urdf`); ``objects_cfg``: as :func:`from_meshes`."""
+    u = read_urdf(path)
+    return from_meshes(name, u.base_mesh, u.part_mesh, u.kind, u.axis, u.anchor, u.range, **objects_cfg)
 
 
 # --------------------------------------------------------------------------------------------- in a sequence

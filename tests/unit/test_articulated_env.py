@@ -156,3 +156,52 @@ def test_mirroring_an_articulated_sequence_mirrors_its_hinge(lid):
     np.testing.assert_allclose(mpos, pos @ M, atol=1e-5)
     np.testing.assert_allclose(mrot, M @ rot @ M, atol=1e-5)
     assert mirror(mirror(lid)).objects["object"].joint == o.joint
+
+
+LID_URDF = """<robot name="lidded_box">
+  <link name="box"><collision><geometry><box size="{bx} {by} {bz}"/></geometry></collision></link>
+  <link name="lid"><collision><origin xyz="0 {ly} 0.006"/><geometry><box size="{bx} {lw} 0.012"/></geometry>
+  </collision></link>
+  <joint name="hinge" type="revolute"><parent link="box"/><child link="lid"/>
+    <origin xyz="0 {hy} {hz}"/><axis xyz="-1 0 0"/><limit lower="0" upper="2.0944"/></joint>
+</robot>
+"""
+
+
+def test_a_tracks_clip_whose_object_is_a_two_link_urdf_loads_articulated_and_runs(tmp_path, emb, lid):
+    """``data=tracks`` with ``object_mesh`` a URDF and ``object_articulation``: the same lidded box as the sample."""
+    from omegaconf import OmegaConf
+
+    from maniptrans.config import DATA_SCHEMAS
+    from maniptrans.data.articulated import parse_joint
+    from maniptrans.data.loaders import load_data
+
+    o = lid.objects["object"]
+    spec = parse_joint(o.joint)
+    bx, by, bz = (float(v) for v in o.mesh_path.split(":")[-1].split(","))
+    lw = float(o.part_mesh_path.split(":")[-1].split(",")[1])
+    (tmp_path / "box.urdf").write_text(
+        LID_URDF.format(bx=bx, by=by, bz=bz, lw=lw, ly=-lw / 2, hy=spec["anchor"][1], hz=spec["anchor"][2])
+    )
+    clip = {f"{s}_joints": (lid.hands[s].joints.numpy() * 1000.0) for s in lid.sides}  # mm
+    clip["object_pose"] = np.concatenate([o.quat.numpy(), o.pos.numpy() * 1000.0], -1)
+    clip["object_mesh"] = np.array("box.urdf")
+    clip["object_articulation"] = o.articulation.numpy()
+    clip["fps"] = np.array(60.0)
+    np.savez(tmp_path / "lid_clip.npz", **clip)
+    cfg = OmegaConf.merge(
+        OmegaConf.structured(DATA_SCHEMAS["tracks"]),
+        {"path": str(tmp_path), "unit_scale": 0.001, "preprocess": {"wrist_shift": False}},
+    )
+    seq = load_data(cfg)[0]
+    got = seq.objects["object"]
+    assert got.articulated and parse_joint(got.joint)["type"] == "hinge"
+    np.testing.assert_allclose(got.articulation.numpy(), o.articulation.numpy(), atol=1e-6)
+    np.testing.assert_allclose(parse_joint(got.joint)["anchor"], spec["anchor"], atol=1e-6)
+    # the same tip distances as the generator's (the lid seen at each frame's angle), to a millimetre
+    np.testing.assert_allclose(
+        seq.hands["right"].tip_object_dist.numpy(), lid.hands["right"].tip_object_dist.numpy(), atol=1.5e-3
+    )
+    env = _env(emb, seq, training=True)
+    assert "articulation" in env.task.observations
+    check_env_specs(env)

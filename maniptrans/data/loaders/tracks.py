@@ -8,7 +8,9 @@ One ``.npz`` file per clip (``datasets/README.md`` documents the keys):
 - per object ``<name>_pose``: ``(T, 7)`` quaternion + translation (``data.quat_order``), ``(T, 6)`` axis-angle +
   translation or ``(T, 4, 4)`` homogeneous matrices, and ``<name>_mesh``: the mesh file, relative to the clip.
   Objects are listed in ``objects`` (default: ``object`` when ``object_pose`` exists). ``<name>_mass`` (kg) is
-  optional.
+  optional. A ``<name>_mesh`` that is a two-link URDF (metres unless ``data.mesh_scale`` says otherwise) makes an
+  articulated object: its base link is the object, its child link the part, and ``<name>_articulation`` ``(T,)``
+  gives the joint value (rad, or m times ``data.unit_scale`` for a slide).
 - optionally ``fps``; else ``data.fps``.
 
 Translations and keypoints are multiplied by ``data.unit_scale`` and mesh vertices by ``data.mesh_scale`` (default:
@@ -31,6 +33,7 @@ import trimesh
 
 from maniptrans.atomic import temp_path
 from maniptrans.config import TracksDataConfig
+from maniptrans.data.articulated import joint_json, parse_joint, read_urdf
 from maniptrans.data.loaders.files import select_files
 from maniptrans.data.loaders.keypoints import ORDERS
 from maniptrans.data.mano_model import RawHand, RawObject, build_sequence, lowest_point, rotate_world, up_rotation
@@ -158,6 +161,34 @@ def metre_mesh(mesh_file: Path, scale: float) -> Path:
     return out
 
 
+def urdf_meshes(urdf: Path, scale: float) -> tuple[Path, Path, str]:
+    """A two-link URDF's base and part meshes written as ``.obj`` (vertices times ``scale``; the part in the base
+    frame at joint value 0), cached, and its joint (:func:`maniptrans.data.articulated.joint_json`; a slide's
+    anchor and limits scaled too)."""
+    if not urdf.is_file():
+        raise TrackError(f"{urdf}: object URDF not found")
+    try:
+        u = read_urdf(urdf)
+    except ValueError as e:
+        raise TrackError(str(e)) from None
+    stat = urdf.stat()
+    key = hashlib.sha1(f"{urdf.resolve()}|{stat.st_mtime_ns}|{stat.st_size}|{scale!r}".encode()).hexdigest()[:16]
+    out = cache_dir() / "track_meshes" / key
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for label, mesh in (("base", u.base_mesh), ("part", u.part_mesh)):
+        target = out / f"{urdf.stem}_{label}.obj"
+        if not target.is_file():
+            mesh = mesh.copy()
+            mesh.vertices = np.asarray(mesh.vertices) * scale
+            tmp = temp_path(target, keep_suffix=True)
+            mesh.export(tmp)
+            tmp.replace(target)
+        paths.append(target)
+    rng = u.range if u.kind == "hinge" else (u.range[0] * scale, u.range[1] * scale)
+    return paths[0], paths[1], joint_json(u.kind, u.axis, u.anchor * scale, rng)
+
+
 def _check_hand_size(joints: np.ndarray, valid: np.ndarray, path: Path, key: str, unit_scale: float) -> None:
     problem = hand_length_problem(joints[valid], "data.unit_scale", unit_scale)
     if problem:
@@ -265,6 +296,20 @@ def load_track_file(path: str | Path, cfg: TracksDataConfig) -> Sequence:
         mesh_file = Path(str(z[mesh_key]))
         mesh_file = mesh_file if mesh_file.is_absolute() else path.parent / mesh_file
         mesh_scale = cfg.unit_scale if cfg.mesh_scale is None else cfg.mesh_scale
+        if mesh_file.suffix.lower() == ".urdf":  # an articulated object: a base and a part on one joint
+            art_key = f"{name}_articulation"
+            if art_key not in z:
+                raise TrackError(f"{path}: object '{name}' is a URDF; key '{art_key}' (T,) must give its joint value")
+            angle = _array(z, art_key, path).astype(np.float64)
+            if angle.shape != (poses[name].shape[0],):
+                raise TrackError(f"{path}: key '{art_key}' has shape {angle.shape}, expected ({poses[name].shape[0]},)")
+            angle = _fill_gaps(angle[keep][:, None], np.isfinite(angle[keep]))[:, 0]
+            base, part, joint = urdf_meshes(mesh_file, 1.0 if cfg.mesh_scale is None else cfg.mesh_scale)  # URDF: m
+            if parse_joint(joint)["type"] == "slide":
+                angle = angle * cfg.unit_scale
+            objects.append(RawObject(name, pos * cfg.unit_scale, rot, str(base), angle, str(part), joint))
+            meshes.append(np.asarray(trimesh.load(base, process=False, force="mesh").vertices))
+            continue
         mesh_path = metre_mesh(mesh_file, mesh_scale)
         vertices = np.asarray(trimesh.load(mesh_path, process=False, force="mesh").vertices)
         extent = float(np.ptp(vertices, axis=0).max())
