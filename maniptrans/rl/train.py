@@ -236,7 +236,8 @@ def evaluate(env_factory, actor) -> dict[str, float]:
         ``completed_rate``: ran to the last reference frame without a termination; ``reached_end_rate``: reached the
         frame ``success_margin`` before the last without a termination (the training episodes' ``reached_end``);
         ``frames_survived``: mean recorded frames; ``E_j_cm``, ``E_ft_cm`` and with objects ``E_t_cm``,
-        ``E_r_deg``: means over the rollouts of their per-rollout means; ``episodes``.
+        ``E_r_deg`` (with articulated objects ``E_a``, deg or cm): means over the rollouts of their per-rollout
+        means; ``episodes``.
     """
     from maniptrans.eval.metrics import score
     from maniptrans.eval.rollout import record_rollouts
@@ -262,6 +263,8 @@ def evaluate(env_factory, actor) -> dict[str, float]:
     if env.num_objects:
         out["E_t_cm"] = mean(m.E_t for m in metrics)
         out["E_r_deg"] = mean(m.E_r for m in metrics)
+    if getattr(env, "num_articulated", 0):
+        out["E_a"] = mean(m.E_a for m in metrics)  # deg for a hinge, cm for a slide
     return out
 
 
