@@ -205,3 +205,20 @@ def test_a_tracks_clip_whose_object_is_a_two_link_urdf_loads_articulated_and_run
     env = _env(emb, seq, training=True)
     assert "articulation" in env.task.observations
     check_env_specs(env)
+
+
+def test_the_warp_backend_simulates_the_hinge_as_the_cpu_one(emb, lid):
+    """The articulated scene on MuJoCo-Warp (Warp's CPU device here): the part's joint value and the contacts read
+    as on the CPU backend (float32 and solver details apart)."""
+    pytest.importorskip("mujoco_warp", reason="mujoco_warp (MuJoCo-Warp) is not installed: pip install mujoco-warp")
+    out = {}
+    for backend in ("cpu", "warp"):
+        cfg = EnvConfig(task="residual", num_envs=2, training=False)
+        env = TrackingEnv(emb, [lid], cfg, SimConfig(threads=1, backend=backend), lid.sides)
+        td = env.reset()
+        for _ in range(5):
+            td = env.step(td.set("action", torch.zeros(env.action_spec.shape)))["next"]
+        out[backend] = (env.state.art_q.clone(), td["info", "articulation_error"].clone(), env.state.hand_contacts)
+    (q_cpu, e_cpu, c_cpu), (q_gpu, e_gpu, c_gpu) = out["cpu"], out["warp"]
+    assert torch.allclose(q_cpu, q_gpu, atol=2e-3) and torch.allclose(e_cpu, e_gpu, atol=2e-3)
+    assert bool((c_gpu[:, 1] > 0).all()) and bool((c_cpu[:, 1] > 0).all())  # the left hand holds the box on both
