@@ -3,8 +3,8 @@
 The baseline revision is checked out into a temporary git worktree; the benchmark script then runs alternately in
 each tree (``--rounds`` times, baseline first), as a fresh process with that tree on ``PYTHONPATH``, so both see the
 same machine state. Each run prints a table whose first column is a key (e.g. ``num_envs``); the medians of every
-numeric column per tree are printed side by side with their ratio (this checkout / baseline); columns are numbered
-as in the benchmark's table (column 1 is the key).
+numeric column per tree are printed side by side with their ratio (this checkout / baseline); a row's key is its
+leading words, its numbers (``1,234``, ``18k``, ``24%`` read as numbers) are numbered from 1 in table order.
 
 Usage: python benchmarks/revision_compare.py --baseline REV [--rounds 3] -- env_throughput.py --num-envs 256
 """
@@ -28,13 +28,27 @@ def parse_table(text: str) -> tuple[list[str], dict[str, list[float]]]:
     rows: dict[str, list[float]] = {}
     header: list[str] = []
     for i, cells in enumerate(lines):
-        try:
-            values = [float(c.replace(",", "")) for c in cells]
-        except ValueError:
+        values = [_number(c) for c in cells]
+        k = len(values)  # the row's key: its leading words, up to the first of the numbers that end it
+        while k and values[k - 1] is not None:
+            k -= 1
+        if k == len(values) or (k == 0 and len(values) < 2):
             continue
+        key = " ".join(cells[: max(k, 1)])
         header = header or _header_above(lines, i)
-        rows[cells[0]] = values[1:]
+        rows[key] = [v for v in values[max(k, 1) :]]
     return header, rows
+
+
+def _number(cell: str) -> float | None:
+    """A table cell as a number (thousands commas and a trailing % dropped), or None."""
+    text, scale = cell.replace(",", "").rstrip("%"), 1.0
+    if text[-1:] in ("k", "M"):
+        text, scale = text[:-1], 1e3 if text[-1] == "k" else 1e6
+    try:
+        return float(text) * scale
+    except ValueError:
+        return None
 
 
 def _header_above(lines: list[list[str]], i: int) -> list[str]:
@@ -89,13 +103,13 @@ def main() -> None:
         f"{args.rounds} interleaved runs each, {os.cpu_count()} CPUs"
     )
     print(f"the benchmark's table: {' '.join(header)}")
-    print(f"{'row':>8}{'column':>8}{'baseline':>14}{'this':>14}{'this/baseline':>15}")
+    print(f"{'row':>24}{'number':>8}{'baseline':>14}{'this':>14}{'this/baseline':>15}")
     for key in results["this"][0]:
         for c in range(len(results["this"][0][key])):
             b = statistics.median(rows[key][c] for rows in results["baseline"])
             t = statistics.median(rows[key][c] for rows in results["this"])
             ratio = t / b if b else float("nan")
-            print(f"{key:>8}{c + 2:>8}{b:>14,.3f}{t:>14,.3f}{ratio:>15.3f}")
+            print(f"{key:>24}{c + 1:>8}{b:>14,.3f}{t:>14,.3f}{ratio:>15.3f}")
 
 
 if __name__ == "__main__":

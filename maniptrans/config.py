@@ -543,6 +543,9 @@ class AlgoConfig:
     warmup_epochs: int = 0  # linear learning-rate warm-up (iterations); the residual stage uses 10
     warmup_lr_start: float = 1e-6
     max_grad_norm: float = 1.0
+    # torch's fused Adam: one kernel for every parameter's update; on 2 CPU cores it halves the optimiser step of the
+    # ppo_cpu networks (1.5 -> 0.7 ms per minibatch, about 13% -> 6% of a minibatch step)
+    fused_adam: bool = True
     bounds_loss_coeff: float = 1e-4
     early_stop_slope: float | None = 1e-4  # stop when the reward's slope over 8, 32 and 64 iterations is below
     network: NetworkConfig = field(default_factory=NetworkConfig)

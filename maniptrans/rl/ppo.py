@@ -136,7 +136,7 @@ class PPO:
         self.params = list({id(p): p for p in params}.values())
         self.state = PPOState(lr=cfg.lr)
         self.skipped_steps = 0
-        self.optim = torch.optim.Adam(self.params, lr=self._current_lr())
+        self.optim = torch.optim.Adam(self.params, lr=self._current_lr(), fused=bool(getattr(cfg, "fused_adam", False)))
         self._dist = DistributionCapture(actor)
 
     def _current_lr(self) -> float:
