@@ -25,3 +25,15 @@ def shared() -> Path:
 def root() -> Path:
     """The repository root."""
     return ROOT
+
+
+@pytest.fixture(scope="module")
+def gl():
+    """Skip when no offscreen OpenGL context can be made (MUJOCO_GL=egl needs Mesa's EGL)."""
+    import mujoco
+
+    model = mujoco.MjModel.from_xml_string("<mujoco><worldbody><geom size='.1'/></worldbody></mujoco>")
+    try:
+        mujoco.Renderer(model, 32, 32).close()
+    except Exception as e:  # noqa: BLE001 - any GL failure means: no rendering here
+        pytest.skip(f"offscreen rendering unavailable: {e}")

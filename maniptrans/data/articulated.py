@@ -327,7 +327,9 @@ def articulated_object_of(traj, **objects_cfg) -> ArticulatedObject:
 def part_poses(traj) -> tuple[np.ndarray, np.ndarray]:
     """World poses ``(pos (T, 3), rot (T, 3, 3))`` of an articulated trajectory's part frame (see the module
     docstring) at each frame's base pose and joint value."""
-    from maniptrans.geometry import quat_to_matrix
+    import torch
+
+    from maniptrans.geometry import quat_to_matrix, rotvec_to_quat
 
     spec = parse_joint(traj.joint, f"object '{traj.name}'")
     base_pos = traj.pos.double().numpy()
@@ -337,7 +339,8 @@ def part_poses(traj) -> tuple[np.ndarray, np.ndarray]:
     axis = axis / np.linalg.norm(axis)
     pos = base_pos + np.einsum("tij,j->ti", base_rot, anchor)
     if spec["type"] == "hinge":
-        rot = np.einsum("tij,tjk->tik", base_rot, np.stack([_axis_angle(axis, float(v)) for v in q]))
+        hinge = quat_to_matrix(rotvec_to_quat(torch.as_tensor(q[:, None] * axis))).numpy()  # (T, 3, 3)
+        rot = np.einsum("tij,tjk->tik", base_rot, hinge)
     else:
         pos = pos + np.einsum("tij,tj->ti", base_rot, q[:, None] * axis)
         rot = base_rot

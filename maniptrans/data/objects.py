@@ -183,6 +183,13 @@ class RigidObject:
         return cls(name, mesh, convex_parts(mesh, max_hulls, threshold, max_hull_vertices), float(mass))
 
 
+def asset_settings(objects_cfg) -> dict:
+    """The decomposition and mass settings of an ``ObjectsConfig`` (a node or the dataclass) as the keyword
+    arguments of :meth:`RigidObject.from_mesh` (and of the articulated builders, which pass them on)."""
+    keys = ("max_hulls", "threshold", "max_hull_vertices", "density", "max_mass")
+    return {k: getattr(objects_cfg, k) for k in keys}
+
+
 def repair_mesh(mesh: trimesh.Trimesh, source: str = "mesh") -> trimesh.Trimesh:
     """Clean a mesh and make it watertight where possible.
 

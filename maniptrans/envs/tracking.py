@@ -21,7 +21,7 @@ from torchrl.envs import EnvBase
 
 from maniptrans.config import KEYPOINT_NAMES, ObjectsConfig, SimConfig
 from maniptrans.data.articulated import articulated_object_of, whole_mesh
-from maniptrans.data.objects import BPSEncoder, RigidObject, object_mesh
+from maniptrans.data.objects import BPSEncoder, RigidObject, asset_settings, object_mesh
 from maniptrans.data.schema import Sequence
 from maniptrans.embodiments import Embodiment
 from maniptrans.envs.config import EnvConfig
@@ -91,13 +91,7 @@ class TrackingEnv(EnvBase):
         self.retargeted = inits is not None
         # the scene: objects from the first sequence (all sequences share them)
         names = first.object_names if self.task.needs_objects else []
-        asset = {
-            "max_hulls": objects_cfg.max_hulls,
-            "threshold": objects_cfg.threshold,
-            "max_hull_vertices": objects_cfg.max_hull_vertices,
-            "density": objects_cfg.density,
-            "max_mass": objects_cfg.max_mass,
-        }
+        asset = asset_settings(objects_cfg)
         objs = [
             articulated_object_of(first.objects[n], **asset)
             if first.objects[n].articulated

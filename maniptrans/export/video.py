@@ -35,7 +35,7 @@ import numpy as np
 from maniptrans.atomic import temp_path
 from maniptrans.config import ObjectsConfig, SimConfig
 from maniptrans.data.articulated import ArticulatedObject, articulated_object_of, parse_joint
-from maniptrans.data.objects import RigidObject, object_mesh
+from maniptrans.data.objects import RigidObject, asset_settings, object_mesh
 from maniptrans.embodiments import Embodiment
 from maniptrans.eval.rollout import ObjectRollout, Rollout
 from maniptrans.export.frame_errors import articulation_unit, frame_errors, running_mean
@@ -101,13 +101,7 @@ def rollout_objects(
                 f"rollout '{rollout.sequence}': object '{o.name}' has no {what}; record it with the sequences "
                 "(record_rollouts(..., sequences=...)) or pass objects= to render_rollout"
             )
-    asset = {
-        "max_hulls": c.max_hulls,
-        "threshold": c.threshold,
-        "max_hull_vertices": c.max_hull_vertices,
-        "density": c.density,
-        "max_mass": c.max_mass,
-    }
+    asset = asset_settings(c)
     return [
         _articulated_object(o, asset)
         if o.articulated

@@ -251,15 +251,6 @@ def test_tracking_error_plot_gets_an_articulation_panel(recorded, tmp_path):
     assert Image.open(plain).size == (400, 200)  # 4 panels: as before
 
 
-@pytest.fixture(scope="module")
-def gl():
-    model = mujoco.MjModel.from_xml_string("<mujoco><worldbody><geom size='.1'/></worldbody></mujoco>")
-    try:
-        mujoco.Renderer(model, 32, 32).close()
-    except Exception as e:
-        pytest.skip(f"offscreen rendering unavailable: {e}")
-
-
 def test_video_moves_the_part_and_its_ghost(recorded):
     from maniptrans.export.video import build_render_model, rollout_objects, set_frame
 

@@ -25,16 +25,6 @@ W, H = 160, 120
 
 
 @pytest.fixture(scope="module")
-def gl():
-    """Skip when no offscreen OpenGL context can be made (MUJOCO_GL=egl needs Mesa's EGL)."""
-    model = mujoco.MjModel.from_xml_string("<mujoco><worldbody><geom size='.1'/></worldbody></mujoco>")
-    try:
-        mujoco.Renderer(model, 32, 32).close()
-    except Exception as e:
-        pytest.skip(f"offscreen rendering unavailable: {e}")
-
-
-@pytest.fixture(scope="module")
 def rollout():
     return fk_rollout(("right",), T=12, with_object=True)
 
