@@ -520,6 +520,7 @@ class NetworkConfig:
     trunk: list[int] = field(default_factory=lambda: [512, 128, 64])
     log_std_init: float = 0.0
     wrist_log_std_init: float | None = None  # separate initial log-std of the 6 wrist commands per hand
+    residual_log_std_init: float = -1.0  # the residual policy's initial log-std (the paper's -1)
     # residual networks: clamp the base action to the env's action bounds before adding the correction, so that the
     # correction acts on joints the imitator drives past their limits (a departure from the paper, off: no gain
     # measured on the suite's single-hand clips, README "Measured departures")

@@ -30,6 +30,7 @@ from maniptrans.envs.object_assist import OBJECT_ASSIST
 from maniptrans.envs.observations import ObsContext
 from maniptrans.envs.reference import HandInit, ReferenceBank
 from maniptrans.envs.rewards import RewardContext
+from maniptrans.envs.start_frames import StartFrames
 from maniptrans.envs.state import TERM_DTYPE, SimState, StateReader
 from maniptrans.envs.step_terms import StepTerms, observation_groups, tracking_errors
 from maniptrans.envs.tasks import Task, build_task, resolve_task_node, with_articulation_terms
@@ -203,6 +204,12 @@ class TrackingEnv(EnvBase):
         self._next_cache: torch.Tensor | None = None  # (N, D) packed reference at each env's next frame
         self._next_key = torch.zeros(N, dtype=torch.long)  # its (sequence, frame), as seq * stride + frame
         self._key_stride = int(self.bank.length.max()) + 2
+        self.starts = StartFrames(
+            self.bank.length,
+            self.cfg.start_fraction,
+            self.cfg.start_failure_share if self.cfg.training else 0.0,
+            tuple(self.cfg.start_failure_window),
+        )
 
     def _make_specs(self) -> None:
         N = self.cfg.num_envs
@@ -288,8 +295,7 @@ class TrackingEnv(EnvBase):
         g, K = self.generator, len(ids)
         if self.cfg.training:
             self.seq[ids] = torch.randint(self.bank.num_sequences, (K,), generator=g)
-            length = self.bank.length[self.seq[ids]]
-            self.t[ids] = (torch.rand(K, generator=g) * self.cfg.start_fraction * (length - 1)).long()
+            self.t[ids] = self.starts.sample(self.seq[ids], g)
         else:
             self.seq[ids] = ids % self.bank.num_sequences
             self.t[ids] = 0
@@ -443,6 +449,9 @@ class TrackingEnv(EnvBase):
         )
         check_after = self.cfg.check_after if self.cfg.check_after is not None else self.task.check_after
         terminated = (failures.any(-1) & (self.steps >= check_after)) | diverged
+        if self.starts.biased:
+            failed = terminated & ~diverged
+            self.starts.record(self.seq[failed], self.t[failed])
         last = self.bank.length[self.seq] - 1
         truncated = (self.t >= last) & ~terminated
         # reached the end of its reference without failing, having been checked: an episode that starts within

@@ -185,7 +185,7 @@ def build_residual_policy(
         env.action_dim,
         net_cfg.encoder,
         net_cfg.trunk,
-        log_std_init=initial_log_std(env, net_cfg, -1.0),
+        log_std_init=initial_log_std(env, net_cfg, net_cfg.get("residual_log_std_init", -1.0)),
         head_gain=0.01,
     )
     clamp = net_cfg.get("clamp_base", False) if hasattr(net_cfg, "get") else getattr(net_cfg, "clamp_base", False)
