@@ -56,10 +56,10 @@ class EnvConfig:
     action_alpha: float = 0.4  # moving average of targets and wrist commands
     check_after: int | None = None  # frames before terminations apply; null: the task's check_after
     start_fraction: float = 0.98  # reference state initialisation: start frame in [0, 0.98 T)
-    # share of training resets that start start_failure_window = [lo, hi] frames before a frame where recent
-    # training episodes terminated (maniptrans.envs.start_frames; a departure from the paper, 0 = off)
-    start_failure_share: float = 0.0
-    start_failure_window: list[int] = field(default_factory=lambda: [10, 40])
+    # training starts lie at most start_frontier frames past the frame where the latest deterministic evaluation
+    # of that sequence failed, over the whole clip once it completes (maniptrans.envs.start_frames; a departure from
+    # the paper; null: uniform over the clip)
+    start_frontier: int | None = None
     init_noise_pos: float = 0.01  # m, imitator only
     init_noise_rot_deg: float = 10.0
     init_noise_joint: float = 0.05  # rad

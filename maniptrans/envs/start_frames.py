@@ -1,10 +1,14 @@
-"""Start frames of training episodes: the paper's uniform reference state initialisation, optionally biased
-towards the frames where recent training episodes failed.
+"""Start frames of training episodes: the paper's uniform reference state initialisation, optionally bounded by
+a frontier just past the frame where the policy's latest deterministic evaluation failed.
 
-With uniform starts over a long clip, few episodes begin shortly before the frame where the policy keeps failing (a
-lift, a handover), so the frames that need learning are the ones least practised. A share of the resets instead
-start a few frames before a recent failure, drawn from a decaying histogram of the frames at which training
-episodes terminated. This is a departure from the paper (off by default, ``EnvConfig.start_failure_share``).
+Uniform starts over a whole clip put many episodes after the frame the policy cannot pass yet: a lifted object at
+its reference pose and velocity, with a hand that does not grip it, falls within the first frames. On the
+transfer suite's ``single_cyl_4s`` (227 frames, lift at frame 72-100) the residual stayed at 80-82 frames for 1.78M
+frames; with starts only in the first 45% of the clip it completed the clip after 430k frames, and a 120-frame crop
+ending shortly after the lift after 246k. The frontier keeps starts within ``ahead`` frames past the latest
+evaluation's failure frame, and opens to the whole clip once that rollout completes, so the clip is learned front
+to back. A departure from the paper (``EnvConfig.start_frontier``; the training loop feeds it the evaluations,
+:meth:`StartFrames.set_failures`).
 """
 
 from __future__ import annotations
@@ -13,69 +17,54 @@ import torch
 
 
 class StartFrames:
-    """Draws episode start frames; remembers where training episodes terminated.
+    """Draws the start frames of training episodes.
 
     Args:
         lengths: ``(S,)`` frames per sequence.
-        start_fraction: uniform starts lie in ``[0, start_fraction (T - 1))`` (the paper's 0.98).
-        failure_share: share of the resets (0-1) that start before a recent failure; 0: uniform only.
-        window: ``(lo, hi)`` frames: a biased start lies ``lo`` to ``hi`` frames before the failure frame.
-        decay: per-step factor of the failure histogram (older failures count less).
+        start_fraction: starts lie in ``[0, start_fraction (T - 1))`` (the paper's 0.98).
+        frontier: frames past a sequence's latest evaluation failure within which its starts lie; None: uniform
+            over the clip (the paper).
     """
 
-    def __init__(
-        self,
-        lengths: torch.Tensor,
-        start_fraction: float = 0.98,
-        failure_share: float = 0.0,
-        window: tuple[int, int] = (10, 40),
-        decay: float = 0.995,
-    ):
-        if not 0.0 <= failure_share <= 1.0:
-            raise ValueError(f"start_failure_share must be in [0, 1], got {failure_share}")
-        lo, hi = (int(w) for w in window)
-        if not 0 <= lo <= hi:
-            raise ValueError(f"start_failure_window must be [lo, hi] with 0 <= lo <= hi frames, got {list(window)}")
+    def __init__(self, lengths: torch.Tensor, start_fraction: float = 0.98, frontier: int | None = None):
+        if frontier is not None and frontier < 1:
+            raise ValueError(f"start_frontier must be a positive number of frames or null, got {frontier}")
         self.lengths = lengths.long()
         self.start_fraction = float(start_fraction)
-        self.failure_share = float(failure_share)
-        self.window = (lo, hi)
-        self.decay = float(decay)
-        #: ``(S, T_max)`` decayed counts of training terminations per sequence and frame
-        self.failures = torch.zeros(len(lengths), int(self.lengths.max()), dtype=torch.float64)
+        self.frontier = frontier
+        #: ``(S,)`` the frame where each sequence's latest evaluation rollout failed; -1: none known, or it completed
+        self.failure_frame = torch.full((len(lengths),), -1, dtype=torch.long)
 
     @property
-    def biased(self) -> bool:
-        """Whether any start is drawn from the failures."""
-        return self.failure_share > 0.0
+    def bounded(self) -> bool:
+        """Whether starts follow the evaluations' failures."""
+        return self.frontier is not None
 
-    def record(self, seq: torch.Tensor, frame: torch.Tensor) -> None:
-        """Age the histogram by one step and add the terminations of this step.
+    def set_failures(self, failure_frame: torch.Tensor) -> None:
+        """Set the failure frames of the latest deterministic evaluation.
 
         Args:
-            seq: ``(K,)`` sequence indices of the envs that terminated (not diverged, not timed out).
-            frame: ``(K,)`` their frames at termination.
+            failure_frame: ``(S,)`` per sequence of the bank, the frame its rollout terminated at; -1 where it ran
+                to the end (its starts cover the whole clip again).
         """
-        if not self.biased:
-            return
-        self.failures.mul_(self.decay)
-        if len(seq):
-            frame = frame.clamp(0, self.failures.shape[1] - 1)
-            self.failures.index_put_((seq, frame), torch.ones(len(seq), dtype=torch.float64), accumulate=True)
+        if failure_frame.shape != self.failure_frame.shape:
+            raise ValueError(
+                f"one failure frame per sequence: expected {tuple(self.failure_frame.shape)}, "
+                f"got {tuple(failure_frame.shape)}"
+            )
+        self.failure_frame = failure_frame.long().clone()
+
+    def span(self, seq: torch.Tensor) -> torch.Tensor:
+        """``(K,)`` float: starts of sequences ``seq`` lie in ``[0, span)``."""
+        span = self.start_fraction * (self.lengths[seq] - 1)
+        if self.bounded:
+            fail = self.failure_frame[seq]
+            span = torch.where(fail >= 0, torch.minimum(span, (fail + self.frontier).double()), span)
+        return span
 
     def sample(self, seq: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
         """``(K,)`` start frames for resets of sequences ``seq (K,)``."""
-        length = self.lengths[seq]
-        last = (self.start_fraction * (length - 1)).long()  # uniform starts are below this
-        t = (torch.rand(len(seq), generator=generator) * self.start_fraction * (length - 1)).long()
-        if not self.biased or len(seq) == 0:
-            return t
-        counts = self.failures[seq]  # (K, T_max)
-        has = counts.sum(-1) > 0
-        pick = has & (torch.rand(len(seq), generator=generator) < self.failure_share)
-        if pick.any():
-            fail = torch.multinomial(counts[pick], 1, generator=generator).squeeze(-1)
-            lo, hi = self.window
-            back = torch.randint(lo, hi + 1, (int(pick.sum()),), generator=generator)
-            t[pick] = torch.minimum((fail - back).clamp_min(0), last[pick].clamp_min(0))
-        return t
+        u = torch.rand(len(seq), generator=generator)
+        if not self.bounded:  # the paper's draw, bit for bit
+            return (u * self.start_fraction * (self.lengths[seq] - 1)).long()
+        return (u * self.span(seq)).long()

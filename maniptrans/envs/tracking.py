@@ -205,10 +205,7 @@ class TrackingEnv(EnvBase):
         self._next_key = torch.zeros(N, dtype=torch.long)  # its (sequence, frame), as seq * stride + frame
         self._key_stride = int(self.bank.length.max()) + 2
         self.starts = StartFrames(
-            self.bank.length,
-            self.cfg.start_fraction,
-            self.cfg.start_failure_share if self.cfg.training else 0.0,
-            tuple(self.cfg.start_failure_window),
+            self.bank.length, self.cfg.start_fraction, self.cfg.start_frontier if self.cfg.training else None
         )
 
     def _make_specs(self) -> None:
@@ -449,9 +446,6 @@ class TrackingEnv(EnvBase):
         )
         check_after = self.cfg.check_after if self.cfg.check_after is not None else self.task.check_after
         terminated = (failures.any(-1) & (self.steps >= check_after)) | diverged
-        if self.starts.biased:
-            failed = terminated & ~diverged
-            self.starts.record(self.seq[failed], self.t[failed])
         last = self.bank.length[self.seq] - 1
         truncated = (self.t >= last) & ~terminated
         # reached the end of its reference without failing, having been checked: an episode that starts within

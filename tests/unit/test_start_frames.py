@@ -1,5 +1,5 @@
-"""Start frames of training episodes: the paper's uniform RSI by default, and starts biased to just before recent
-training failures (``stage.env.start_failure_share``)."""
+"""Start frames of training episodes: the paper's uniform RSI by default, and starts bounded by a frontier past
+the latest evaluation's failure frame (``stage.env.start_frontier``)."""
 
 import pytest
 import torch
@@ -20,65 +20,62 @@ def test_uniform_starts_are_the_papers_draw():
     g = torch.Generator().manual_seed(4)
     expected = (torch.rand(len(seq), generator=g) * 0.98 * (lengths[seq] - 1)).long()
     assert torch.equal(t, expected)
-    starts.record(seq[:3], torch.tensor([50, 60, 70]))  # unbiased: nothing is kept
-    assert float(starts.failures.sum()) == 0.0
 
 
-def test_biased_starts_lie_in_the_window_before_recorded_failures():
-    starts = StartFrames(torch.tensor([200, 200]), 0.98, failure_share=1.0, window=(10, 40))
-    starts.record(torch.tensor([0, 0, 0]), torch.tensor([150, 150, 150]))
+def test_starts_stay_within_the_frontier_past_the_evaluation_failure():
+    starts = StartFrames(torch.tensor([300, 300]), 0.98, frontier=40)
     g = torch.Generator().manual_seed(0)
-    t = starts.sample(torch.zeros(500, dtype=torch.long), g)
-    assert int(t.min()) >= 110 and int(t.max()) <= 140
-    # sequence 1 has no failures yet: its starts stay uniform over the clip
-    t1 = starts.sample(torch.ones(500, dtype=torch.long), g)
-    assert int(t1.min()) < 40 and int(t1.max()) > 150
-    # a share of 0.5 sends about half of the resets there
-    half = StartFrames(torch.tensor([200]), 0.98, failure_share=0.5, window=(10, 40))
-    half.record(torch.tensor([0]), torch.tensor([150]))
-    t = half.sample(torch.zeros(2000, dtype=torch.long), g)
-    inside = ((t >= 110) & (t <= 140)).float().mean()
-    assert 0.5 < float(inside) < 0.65  # 0.5 biased plus the uniform draws that land there (about 0.08)
+    before = starts.sample(torch.zeros(2000, dtype=torch.long), g)  # no evaluation yet: the whole clip
+    assert int(before.max()) > 250
+    starts.set_failures(torch.tensor([80, -1]))  # sequence 1's rollout completed
+    t = starts.sample(torch.zeros(2000, dtype=torch.long), g)
+    assert int(t.min()) == 0 and 110 <= int(t.max()) < 120  # uniform over [0, 80 + 40)
+    assert int(starts.sample(torch.ones(2000, dtype=torch.long), g).max()) > 250
+    starts.set_failures(torch.tensor([280, -1]))  # near the end: the paper's last start frame still bounds it
+    assert int(starts.sample(torch.zeros(2000, dtype=torch.long), g).max()) < 0.98 * 299
+    with pytest.raises(ValueError, match="one failure frame per sequence"):
+        starts.set_failures(torch.tensor([5]))
 
 
-def test_old_failures_fade_and_early_failures_clamp_to_the_first_frame():
-    starts = StartFrames(torch.tensor([100]), 0.98, failure_share=1.0, window=(10, 40), decay=0.5)
-    starts.record(torch.tensor([0]), torch.tensor([20]))
-    for _ in range(10):
-        starts.record(torch.tensor([], dtype=torch.long), torch.tensor([], dtype=torch.long))
-    assert float(starts.failures[0, 20]) == pytest.approx(0.5**10)
-    t = starts.sample(torch.zeros(200, dtype=torch.long), torch.Generator().manual_seed(1))
-    assert int(t.min()) == 0 and int(t.max()) <= 10
+@pytest.mark.parametrize("frontier", [0, -10])
+def test_a_bad_frontier_is_refused_with_the_key(frontier):
+    with pytest.raises(ValueError, match="start_frontier"):
+        StartFrames(torch.tensor([100]), 0.98, frontier=frontier)
 
 
-@pytest.mark.parametrize(("share", "window"), [(1.5, (10, 40)), (0.5, (40, 10)), (0.5, (-1, 5))])
-def test_bad_settings_are_refused_with_the_key(share, window):
-    with pytest.raises(ValueError, match="start_failure"):
-        StartFrames(torch.tensor([100]), 0.98, failure_share=share, window=window)
+def test_the_evaluation_reports_where_it_failed_and_bounds_training_starts():
+    """The evaluation reports the frame its rollout failed at (-1 once it completes); a training env given it starts
+    every episode before the frontier; evaluation envs never bound their starts."""
+    from maniptrans.eval.baselines import RetargetOnlyPolicy
+    from maniptrans.rl.train import _bound_starts, evaluate_with_failures
 
-
-def test_a_training_env_starts_episodes_before_its_failures():
-    """Random actions fail the hand termination soon after each start; with every reset biased, later starts
-    gather a few frames before the recorded failures instead of spreading over the clip."""
-    seq, init = fk_sequence(("right",), T=120, seed=5, return_init=True)
+    seq, init = fk_sequence(("right",), T=120, seed=2, return_init=True)
     sim = OmegaConf.structured(SimConfig())
 
-    def make(share):
-        cfg = OmegaConf.structured(
-            EnvConfig(num_envs=32, training=True, seed=3, start_failure_share=share, start_failure_window=[2, 4])
-        )
+    def make(**kw):
+        cfg = OmegaConf.structured(EnvConfig(start_frontier=10, **kw))
         return TrackingEnv(load_embodiment("mano"), [seq], cfg, sim, ["right"], [init])
 
-    env = make(1.0)
+    ev_env = make(num_envs=1, training=False)
+    assert not ev_env.starts.bounded
+    base = RetargetOnlyPolicy(ev_env)
+
+    def fails_late(td):  # tracks, then throws the hand away from frame 30
+        td = base(td)
+        if int(ev_env.t[0]) >= 30:
+            td["action"] = torch.ones_like(td["action"])
+        return td
+
+    ev, failure = evaluate_with_failures(lambda: ev_env, fails_late)
+    assert ev["completed_rate"] == 0.0 and failure.shape == (1,) and 30 <= int(failure[0]) <= 45
+    train_env = make(num_envs=64, training=True, seed=1)
+    _bound_starts(train_env, failure)
     with torch.no_grad():
-        env.rollout(80, break_when_any_done=False)
-    recorded = env.starts.failures[0]
-    assert float(recorded.sum()) > 0
-    failed_frames = recorded.nonzero().flatten()
-    start = env.starts.sample(torch.zeros(300, dtype=torch.long), torch.Generator().manual_seed(0))
-    gap = (failed_frames[None, :] - start[:, None]).abs().min(-1).values  # to the nearest recorded failure
-    assert int(gap.max()) <= 4
-    # evaluation envs never bias their starts, whatever the setting
-    cfg = OmegaConf.structured(EnvConfig(num_envs=2, training=False, start_failure_share=1.0))
-    ev = TrackingEnv(load_embodiment("mano"), [seq], cfg, sim, ["right"], [init])
-    assert not ev.starts.biased
+        t = train_env.reset()["info", "frame"].flatten()
+    assert int(t.max()) < int(failure[0]) + 10 and len(t.unique()) > 10
+    _, completed = evaluate_with_failures(lambda: ev_env, base)
+    assert int(completed[0]) == -1
+    _bound_starts(train_env, completed)
+    with torch.no_grad():
+        t = train_env.reset()["info", "frame"].flatten()
+    assert int(t.max()) > int(failure[0]) + 10  # the whole clip again
