@@ -363,6 +363,12 @@ def train(run: TrainingRun) -> dict[str, Any]:
         eval_env = eval_env_factory()
         eval_env_factory = lambda: eval_env  # noqa: E731
     eval_every = stage_cfg.get("eval_every")
+    starts = getattr(env, "starts", None)
+    if starts is not None and starts.bounded and not (eval_every and eval_env_factory is not None):
+        raise ValueError(
+            f"stage.env.start_frontier={starts.frontier} moves with the periodic evaluations' failure frames: set "
+            f"stage.eval_every (got {eval_every}) or stage.env.start_frontier=null"
+        )
     best = None  # (checkpoint, evaluation, iteration, frames) of the best periodic evaluation
     best_rank, improved_at = None, None  # the best periodic evaluation's rank and its iteration (early stop)
     first_success = None

@@ -2,6 +2,7 @@
 
 from pathlib import Path
 
+import pytest
 import torch
 from omegaconf import OmegaConf
 
@@ -73,15 +74,16 @@ def test_the_run_keeps_its_best_evaluated_policy_when_the_final_one_is_worse(tmp
 
         def scripted(env_factory, actor):
             weights.append([p.detach().clone() for p in policy.actor_net.parameters()])
-            return {
+            ev = {
                 "success_rate": 0.0,
                 "completed_rate": 0.0,
                 "frames_survived": next(survived),
                 "E_ft_cm": 2.0,
                 "E_j_cm": 2.0,
             }
+            return ev, torch.tensor([int(ev["frames_survived"]) - 1])
 
-        monkeypatch.setattr(train_module, "evaluate", scripted)
+        monkeypatch.setattr(train_module, "evaluate_with_failures", scripted)
         env = TrackingEnv(emb, [seq], OmegaConf.structured(EnvConfig(num_envs=8)), sim, ["right"], [init])
         policy = build_imitator_policy(env, TINY.network)
         stage = ImitatorStageConfig(total_frames=8 * 8 * 4, checkpoint_every=10, eval_every=1, eval_initial=False)
@@ -107,3 +109,20 @@ def test_the_run_keeps_its_best_evaluated_policy_when_the_final_one_is_worse(tmp
     result, _, _ = run(False, tmp_path / "final")
     assert result["eval"]["frames_survived"] == 12.0 and "best" not in result
     assert Path(result["checkpoint"]).name == "ckpt_000004.pt"
+
+
+def test_a_start_frontier_without_periodic_evaluations_is_refused(tmp_path: Path):
+    """``stage.env.start_frontier`` follows the periodic evaluations; without them the starts would stay bounded by
+    the initial evaluation's failure for the whole run."""
+    import maniptrans.rl.train as train_module
+    from maniptrans.config import CollectorConfig, LoggerConfig
+
+    seq, init = fk_sequence(("right",), T=30, return_init=True)
+    env_cfg = OmegaConf.structured(EnvConfig(num_envs=8, start_frontier=20))
+    env = TrackingEnv(load_embodiment("mano"), [seq], env_cfg, OmegaConf.structured(SimConfig()), ["right"], [init])
+    policy = build_imitator_policy(env, TINY.network)
+    stage = OmegaConf.structured(ImitatorStageConfig(total_frames=8 * 8 * 2, eval_initial=False))
+    collector, logger = OmegaConf.structured(CollectorConfig()), OmegaConf.structured(LoggerConfig(progress=False))
+    run = train_module.TrainingRun(env, policy, TINY, collector, logger, stage, tmp_path, {"task": "imitator"})
+    with pytest.raises(ValueError, match="stage.eval_every"):
+        train_module.train(run)
