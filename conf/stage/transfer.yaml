@@ -22,3 +22,7 @@ eval_every: 5  # deterministic evaluation rollout every 5 iterations (TensorBoar
 outputs: [table, export, video, plots]
 env:
   num_envs: 128
+  # training episodes start at most 40 frames past the frame where the latest evaluation failed (the whole clip
+  # once it completes): starts after an unlearned lift fail at once (README, "Measured departures"); null: the
+  # paper's uniform starts over the clip
+  start_frontier: 40

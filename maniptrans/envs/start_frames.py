@@ -5,10 +5,10 @@ Uniform starts over a whole clip put many episodes after the frame the policy ca
 its reference pose and velocity, with a hand that does not grip it, falls within the first frames. On the
 transfer suite's ``single_cyl_4s`` (227 frames, lift at frame 72-100) the residual stayed at 80-82 frames for 1.78M
 frames; with starts only in the first 45% of the clip it completed the clip after 430k frames, and a 120-frame crop
-ending shortly after the lift after 246k. The frontier keeps starts within ``ahead`` frames past the latest
+ending shortly after the lift after 246k. The frontier keeps starts within ``frontier`` frames past the latest
 evaluation's failure frame, and opens to the whole clip once that rollout completes, so the clip is learned front
 to back. A departure from the paper (``EnvConfig.start_frontier``; the training loop feeds it the evaluations,
-:meth:`StartFrames.set_failures`).
+:meth:`StartFrames.set_failures`). A resumed run starts uniformly until its first periodic evaluation.
 """
 
 from __future__ import annotations

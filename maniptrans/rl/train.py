@@ -369,6 +369,11 @@ def train(run: TrainingRun) -> dict[str, Any]:
             f"stage.env.start_frontier={starts.frontier} moves with the periodic evaluations' failure frames: set "
             f"stage.eval_every (got {eval_every}) or stage.env.start_frontier=null"
         )
+    if starts is not None and starts.bounded and (collector_cfg.get("collector") or {}).get("backend") == "process":
+        log.warning(
+            "stage.env.start_frontier: the envs of a multi-process collector start uniformly (they run in "
+            "other processes, which the evaluations do not reach)"
+        )
     best = None  # (checkpoint, evaluation, iteration, frames) of the best periodic evaluation
     best_rank, improved_at = None, None  # the best periodic evaluation's rank and its iteration (early stop)
     first_success = None
