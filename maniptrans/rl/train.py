@@ -242,17 +242,17 @@ def evaluate(env_factory, actor) -> dict[str, float]:
     return evaluate_with_failures(env_factory, actor)[0]
 
 
-def evaluate_with_failures(env_factory, actor) -> tuple[dict[str, float], torch.Tensor]:
-    """:func:`evaluate`, plus ``(S,)`` the frame at which each sequence's rollout terminated (-1: it completed), for
+def evaluate_with_failures(env_factory, actor) -> tuple[dict[str, float], dict[str, int]]:
+    """:func:`evaluate`, plus ``{sequence name: the frame its rollout terminated at}`` (-1: it completed), for
     :meth:`maniptrans.envs.start_frames.StartFrames.set_failures`."""
     from maniptrans.eval.metrics import score
     from maniptrans.eval.rollout import record_rollouts
 
     env = env_factory()
-    metrics = [score(r) for r in record_rollouts(env, actor, "policy")]
+    rollouts = record_rollouts(env, actor, "policy")
+    metrics = [score(r) for r in rollouts]
     margin = env.cfg.success_margin
-    S = env.bank.num_sequences
-    failure_frame = torch.tensor([m.frames - 1 if m.terminated else -1 for m in metrics[:S]], dtype=torch.long)
+    failures = {r.sequence: m.frames - 1 if m.terminated else -1 for r, m in zip(rollouts, metrics, strict=True)}
 
     def mean(values) -> float:
         values = [float(v) for v in values]
@@ -273,15 +273,17 @@ def evaluate_with_failures(env_factory, actor) -> tuple[dict[str, float], torch.
         out["E_r_deg"] = mean(m.E_r for m in metrics)
     if getattr(env, "num_articulated", 0):
         out["E_a"] = mean(m.E_a for m in metrics)  # deg for a hinge, cm for a slide
-    return out, failure_frame
+    return out, failures
 
 
-def _bound_starts(env, failure_frame: torch.Tensor) -> None:
-    """Give a training env with a start frontier (``stage.env.start_frontier``) the evaluation's failure frames
-    (a training env in this process: a multi-process collector's copies keep uniform starts)."""
+def _bound_starts(env, failures: dict[str, int]) -> None:
+    """Give a training env with a start frontier (``stage.env.start_frontier``) the evaluation's failure frames of its
+    own sequences; a sequence the evaluation did not play (an imitator's held-out set) keeps uniform starts. Only a
+    training env in this process: a multi-process collector's copies keep uniform starts."""
     starts = getattr(env, "starts", None)
-    if starts is not None and starts.bounded and failure_frame.shape == starts.failure_frame.shape:
-        starts.set_failures(failure_frame)
+    if starts is not None and starts.bounded:
+        names = [s.name for s in env.sequences]
+        starts.set_failures(torch.tensor([failures.get(n, -1) for n in names], dtype=torch.long))
 
 
 def evaluation_rank(ev: dict[str, float]) -> tuple[float, float, float, float]:
@@ -380,8 +382,8 @@ def train(run: TrainingRun) -> dict[str, Any]:
     initial_eval = None
     if ppo.state.frames == 0:
         if eval_env_factory is not None and stage_cfg.get("eval_initial", True):
-            initial_eval, failure_frame = evaluate_with_failures(eval_env_factory, policy.actor)
-            _bound_starts(env, failure_frame)
+            initial_eval, failures = evaluate_with_failures(eval_env_factory, policy.actor)
+            _bound_starts(env, failures)
         ppo.warm_up_normalizer(env, algo_cfg.horizon)
         env.curriculum.frames = 0
     frames_per_batch = env.cfg.num_envs * algo_cfg.horizon
@@ -487,8 +489,8 @@ def train(run: TrainingRun) -> dict[str, Any]:
             fps=f"{ppo.state.frames / max(time.perf_counter() - start, 1e-9):.0f}",
         )
         if eval_every and eval_env_factory is not None and it % eval_every == 0:
-            ev, failure_frame = evaluate_with_failures(eval_env_factory, policy.actor)
-            _bound_starts(env, failure_frame)
+            ev, failures = evaluate_with_failures(eval_env_factory, policy.actor)
+            _bound_starts(env, failures)
             for k, v in ev.items():
                 writer.add_scalar(f"eval/{k}", v, ppo.state.frames)
             if best_rank is None or evaluation_rank(ev) > best_rank:

@@ -81,7 +81,7 @@ def test_the_run_keeps_its_best_evaluated_policy_when_the_final_one_is_worse(tmp
                 "E_ft_cm": 2.0,
                 "E_j_cm": 2.0,
             }
-            return ev, torch.tensor([int(ev["frames_survived"]) - 1])
+            return ev, {seq.name: int(ev["frames_survived"]) - 1}
 
         monkeypatch.setattr(train_module, "evaluate_with_failures", scripted)
         env = TrackingEnv(emb, [seq], OmegaConf.structured(EnvConfig(num_envs=8)), sim, ["right"], [init])

@@ -66,16 +66,20 @@ def test_the_evaluation_reports_where_it_failed_and_bounds_training_starts():
             td["action"] = torch.ones_like(td["action"])
         return td
 
-    ev, failure = evaluate_with_failures(lambda: ev_env, fails_late)
-    assert ev["completed_rate"] == 0.0 and failure.shape == (1,) and 30 <= int(failure[0]) <= 45
+    ev, failures = evaluate_with_failures(lambda: ev_env, fails_late)
+    assert ev["completed_rate"] == 0.0 and list(failures) == [seq.name] and 30 <= failures[seq.name] <= 45
+    failed_at = failures[seq.name]
     train_env = make(num_envs=64, training=True, seed=1)
-    _bound_starts(train_env, failure)
+    _bound_starts(train_env, failures)
     with torch.no_grad():
         t = train_env.reset()["info", "frame"].flatten()
-    assert int(t.max()) < int(failure[0]) + 10 and len(t.unique()) > 10
+    assert int(t.max()) < failed_at + 10 and len(t.unique()) > 10
     _, completed = evaluate_with_failures(lambda: ev_env, base)
-    assert int(completed[0]) == -1
+    assert completed == {seq.name: -1}
     _bound_starts(train_env, completed)
     with torch.no_grad():
         t = train_env.reset()["info", "frame"].flatten()
-    assert int(t.max()) > int(failure[0]) + 10  # the whole clip again
+    assert int(t.max()) > failed_at + 10  # the whole clip again
+    _bound_starts(train_env, failures)
+    _bound_starts(train_env, {"another clip": 5})  # an evaluation of other sequences: unknown here, uniform
+    assert int(train_env.starts.failure_frame[0]) == -1
