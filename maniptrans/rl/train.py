@@ -366,12 +366,13 @@ def train(run: TrainingRun) -> dict[str, Any]:
         eval_env_factory = lambda: eval_env  # noqa: E731
     eval_every = stage_cfg.get("eval_every")
     starts = getattr(env, "starts", None)
-    if starts is not None and starts.bounded and not (eval_every and eval_env_factory is not None):
-        raise ValueError(
-            f"stage.env.start_frontier={starts.frontier} moves with the periodic evaluations' failure frames: set "
-            f"stage.eval_every (got {eval_every}) or stage.env.start_frontier=null"
+    bound_starts = bool(starts is not None and starts.bounded and eval_every and eval_env_factory is not None)
+    if starts is not None and starts.bounded and not bound_starts:
+        log.info(
+            "stage.env.start_frontier follows the periodic evaluations; without stage.eval_every the training "
+            "starts stay uniform over the clip"
         )
-    if starts is not None and starts.bounded and (collector_cfg.get("collector") or {}).get("backend") == "process":
+    if bound_starts and (collector_cfg.get("collector") or {}).get("backend") == "process":
         log.warning(
             "stage.env.start_frontier: the envs of a multi-process collector start uniformly (they run in "
             "other processes, which the evaluations do not reach)"
@@ -383,7 +384,8 @@ def train(run: TrainingRun) -> dict[str, Any]:
     if ppo.state.frames == 0:
         if eval_env_factory is not None and stage_cfg.get("eval_initial", True):
             initial_eval, failures = evaluate_with_failures(eval_env_factory, policy.actor)
-            _bound_starts(env, failures)
+            if bound_starts:
+                _bound_starts(env, failures)
         ppo.warm_up_normalizer(env, algo_cfg.horizon)
         env.curriculum.frames = 0
     frames_per_batch = env.cfg.num_envs * algo_cfg.horizon
@@ -490,7 +492,8 @@ def train(run: TrainingRun) -> dict[str, Any]:
         )
         if eval_every and eval_env_factory is not None and it % eval_every == 0:
             ev, failures = evaluate_with_failures(eval_env_factory, policy.actor)
-            _bound_starts(env, failures)
+            if bound_starts:
+                _bound_starts(env, failures)
             for k, v in ev.items():
                 writer.add_scalar(f"eval/{k}", v, ppo.state.frames)
             if best_rank is None or evaluation_rank(ev) > best_rank:

@@ -2,7 +2,6 @@
 
 from pathlib import Path
 
-import pytest
 import torch
 from omegaconf import OmegaConf
 
@@ -111,9 +110,9 @@ def test_the_run_keeps_its_best_evaluated_policy_when_the_final_one_is_worse(tmp
     assert Path(result["checkpoint"]).name == "ckpt_000004.pt"
 
 
-def test_a_start_frontier_without_periodic_evaluations_is_refused(tmp_path: Path):
-    """``stage.env.start_frontier`` follows the periodic evaluations; without them the starts would stay bounded by
-    the initial evaluation's failure for the whole run."""
+def test_a_start_frontier_without_periodic_evaluations_leaves_the_starts_uniform(tmp_path: Path, monkeypatch):
+    """``stage.env.start_frontier`` follows the periodic evaluations; without them (a dataset sweep with
+    ``stage.eval_every=null``) the initial evaluation must not bound the starts for the whole run."""
     import maniptrans.rl.train as train_module
     from maniptrans.config import CollectorConfig, LoggerConfig
 
@@ -121,8 +120,27 @@ def test_a_start_frontier_without_periodic_evaluations_is_refused(tmp_path: Path
     env_cfg = OmegaConf.structured(EnvConfig(num_envs=8, start_frontier=20))
     env = TrackingEnv(load_embodiment("mano"), [seq], env_cfg, OmegaConf.structured(SimConfig()), ["right"], [init])
     policy = build_imitator_policy(env, TINY.network)
-    stage = OmegaConf.structured(ImitatorStageConfig(total_frames=8 * 8 * 2, eval_initial=False))
+    stage = OmegaConf.structured(ImitatorStageConfig(total_frames=8 * 8 * 2, eval_initial=True))
     collector, logger = OmegaConf.structured(CollectorConfig()), OmegaConf.structured(LoggerConfig(progress=False))
     run = train_module.TrainingRun(env, policy, TINY, collector, logger, stage, tmp_path, {"task": "imitator"})
-    with pytest.raises(ValueError, match="stage.eval_every"):
-        train_module.train(run)
+    ev_env = TrackingEnv(
+        load_embodiment("mano"),
+        [seq],
+        OmegaConf.structured(EnvConfig(num_envs=1, training=False)),
+        OmegaConf.structured(SimConfig()),
+        ["right"],
+        [init],
+    )
+    run.eval_env_factory = lambda: ev_env
+    seen = []
+    real = train_module.evaluate_with_failures
+
+    def spy(env_factory, actor):
+        ev, failures = real(env_factory, actor)
+        seen.append(failures)
+        return ev, {name: 3 for name in failures}  # as if every rollout failed at frame 3
+
+    monkeypatch.setattr(train_module, "evaluate_with_failures", spy)
+    result = train_module.train(run)
+    assert seen and result["iterations"] == 2
+    assert int(env.starts.failure_frame[0]) == -1  # never bounded
