@@ -63,9 +63,8 @@ def resume_overrides(argv: list[str]) -> list[str]:
         run_dir = Path(value).expanduser().resolve()
         if not (run_dir / "resolved_config.yaml").is_file():
             raise SystemExit(f"stage.resume={value}: {run_dir} is not a run directory (no resolved_config.yaml)")
-    out = [a for a in argv if not a.startswith("hydra.run.dir=")]
-    out[hits[-1]] = f"stage.resume={run_dir}"
-    return [*out, f"hydra.run.dir={run_dir}"]
+    out = [f"stage.resume={run_dir}" if i == hits[-1] else a for i, a in enumerate(argv)]
+    return [*(a for a in out if not a.startswith("hydra.run.dir=")), f"hydra.run.dir={run_dir}"]
 
 
 def _flat(d: Any, prefix: str = "") -> dict[str, Any]:

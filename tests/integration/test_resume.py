@@ -117,6 +117,9 @@ def test_resume_last_finds_the_newest_run_of_that_stage_and_hand(tmp_path, monke
     want = tmp_path / "outputs" / "2026-12-16" / "11-00-00_imitator_mano_h-2"
     got = resume_overrides(["stage=imitator", "embodiment=mano", "stage.resume=last", "hydra.run.dir=elsewhere"])
     assert got == ["stage=imitator", "embodiment=mano", f"stage.resume={want}", f"hydra.run.dir={want}"]
+    # a run directory given before the request (as the transfer suite's commands do) is replaced too
+    got = resume_overrides(["hydra.run.dir=elsewhere", "stage=imitator", "embodiment=mano", "stage.resume=last"])
+    assert got == ["stage=imitator", "embodiment=mano", f"stage.resume={want}", f"hydra.run.dir={want}"]
     assert resume_overrides(["stage=imitator"]) == ["stage=imitator"]
     import pytest
 
