@@ -11,7 +11,10 @@ imitators for a fixed frame budget, stopping at the first successful determinist
 out Retarget-Only).
 
 The suite is resumable: each (sequence, method) run leaves ``<out>/runs/<sequence>/<method>/result.json`` and is
-skipped when rerun; jobs run one single-thread process per core (``--jobs``). The sequences are regenerated
+skipped when rerun; jobs run one single-thread process per core (``--jobs``). One seed's result is noisy (on
+``single_box_2s`` and ``single_cyl_4s`` a method that succeeds with one seed fails with another): ``--seeds 0,1``
+trains every (sequence, method) once per seed (``<method>-seed<k>`` beside seed 0's folder) and the SR counts every
+run. The sequences are regenerated
 deterministically from :data:`SUITE` and checked against the digests in ``<out>/suite.json``: tuning cannot change
 them silently (bump :data:`SUITE_VERSION` when the list or the generator changes on purpose).
 
@@ -19,7 +22,8 @@ them silently (bump :data:`SUITE_VERSION` when the list or the generator changes
 clips as npz, E_a in the table).
 
 Usage: python benchmarks/transfer_suite.py [--suite capture|articulated] [--out DIR] [--frames 500000] [--jobs 2]
-    [--only single_2s,...] [--methods maniptrans,rl_only,retarget_residual] [--embodiment inspire] [--table-only]
+    [--only single_2s,...] [--methods maniptrans,rl_only,retarget_residual] [--embodiment inspire] [--seeds 0,1]
+    [--table-only]
 """
 
 from __future__ import annotations
@@ -109,9 +113,15 @@ def make_clips(out: Path, names: list[str], suite: str = "capture") -> Path:
     return clips
 
 
-def run_one(clips: Path, out: Path, name: str, method: str, args) -> dict | None:
-    """Train and evaluate one method on one sequence (skipped when its result exists)."""
-    run_dir = out / "runs" / name / method
+def run_dir_of(out: Path, name: str, method: str, seed: int) -> Path:
+    """Where one (sequence, method, seed) run lives: ``runs/<sequence>/<method>`` for seed 0 (the layout of
+    single-seed suites, so that their results carry over), ``runs/<sequence>/<method>-seed<k>`` for the others."""
+    return out / "runs" / name / (method if seed == 0 else f"{method}-seed{seed}")
+
+
+def run_one(clips: Path, out: Path, name: str, method: str, seed: int, args) -> dict | None:
+    """Train and evaluate one method on one sequence with one seed (skipped when its result exists)."""
+    run_dir = run_dir_of(out, name, method, seed)
     result_file = run_dir / "result.json"
     if result_file.is_file():
         return json.loads(result_file.read_text())
@@ -131,6 +141,7 @@ def run_one(clips: Path, out: Path, name: str, method: str, args) -> dict | None
         "sim.threads=1",
         "logger.progress=false",
         f"hydra.run.dir={run_dir}",
+        *([f"seed={seed}", f"stage.env.seed={seed}"] if seed else []),  # networks and sampling; the envs' starts
         *args.overrides,
     ]
     env = {**os.environ, "OMP_NUM_THREADS": "1", "HYDRA_FULL_ERROR": "1"}
@@ -140,14 +151,15 @@ def run_one(clips: Path, out: Path, name: str, method: str, args) -> dict | None
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / "stdout.log").write_text(proc.stdout + proc.stderr)
     if proc.returncode != 0 or not result_file.is_file():
-        print(f"  {name}/{method}: failed (exit {proc.returncode}); see {run_dir / 'stdout.log'}", flush=True)
+        where = f"{run_dir.parent.name}/{run_dir.name}"
+        print(f"  {where}: failed (exit {proc.returncode}); see {run_dir / 'stdout.log'}", flush=True)
         return None
     result = json.loads(result_file.read_text())
     result["suite_wall_s"] = wall
     tmp = result_file.with_name(f"result.{os.getpid()}.tmp")
     tmp.write_text(json.dumps(result))
     tmp.replace(result_file)
-    print(f"  {name}/{method}: done in {wall:.0f} s", flush=True)
+    print(f"  {run_dir.parent.name}/{run_dir.name}: done in {wall:.0f} s", flush=True)
     return result
 
 
@@ -156,28 +168,30 @@ def _mean(values: list[float]) -> float:
     return sum(values) / len(values) if values else math.nan
 
 
-def table(out: Path, names: list[str], suite: str = "capture") -> str:
-    """The summary table (one row per method) from every finished run under ``out/runs``."""
+def table(out: Path, names: list[str], suite: str = "capture", seeds: tuple[int, ...] = (0,)) -> str:
+    """The summary table (one row per method) from every finished run under ``out/runs`` of ``seeds``: the SR
+    counts every (sequence, seed) run; Retarget-Only, deterministic and without training, once per sequence."""
     episodes: dict[str, list[dict]] = {m: [] for m in ROW_ORDER}
     walls: dict[str, list[float]] = {m: [] for m in ROW_ORDER}
     to_success: dict[str, list[int]] = {m: [] for m in ROW_ORDER}
     for name in names:
         for method in METHODS:
-            f = out / "runs" / name / method / "result.json"
-            if not f.is_file():
-                continue
-            r = json.loads(f.read_text())
-            for ep in r["report"].get("episodes", []):
-                key = ep["method"] if ep["method"] == "retarget_only" else method
-                if key == "retarget_only" and method != "maniptrans":
-                    continue  # Retarget-Only once per sequence (every transfer rolls it out)
-                episodes[key].append(ep)
-            walls[method].append(r.get("suite_wall_s", r.get("wall_s", math.nan)))
-            if r.get("first_success"):
-                to_success[method].append(r["first_success"]["frames"])
+            for seed in seeds:
+                f = run_dir_of(out, name, method, seed) / "result.json"
+                if not f.is_file():
+                    continue
+                r = json.loads(f.read_text())
+                for ep in r["report"].get("episodes", []):
+                    key = ep["method"] if ep["method"] == "retarget_only" else method
+                    if key == "retarget_only" and (method != "maniptrans" or seed != seeds[0]):
+                        continue  # Retarget-Only once per sequence (every transfer rolls it out)
+                    episodes[key].append(ep)
+                walls[method].append(r.get("suite_wall_s", r.get("wall_s", math.nan)))
+                if r.get("first_success"):
+                    to_success[method].append(r["first_success"]["frames"])
     keys = ("E_r", "E_t", "E_j", "E_ft") + (("E_a",) if suite == "articulated" else ())
     lines = [
-        f"transfer suite {suite} v{SUITES[suite][1]}: {len(names)} sequences",
+        f"transfer suite {suite} v{SUITES[suite][1]}: {len(names)} sequences, seeds {','.join(map(str, seeds))}",
         "",
         "| method | SR single (%) | SR bimanual (%) | E_r (deg) | E_t (cm) | E_j (cm) | E_ft (cm) | "
         + ("E_a (deg) | E_a all (deg) | " if suite == "articulated" else "")
@@ -221,6 +235,9 @@ def main() -> None:
     ap.add_argument("--only", default="", help="comma-separated sequence names (default: all)")
     ap.add_argument("--methods", default=",".join(METHODS))
     ap.add_argument("--embodiment", default="inspire")
+    ap.add_argument(
+        "--seeds", default="0", help="comma-separated training seeds (seed and stage.env.seed); SR counts every run"
+    )
     ap.add_argument("--table-only", action="store_true", help="print the table of the finished runs")
     ap.add_argument("overrides", nargs="*", help="extra Hydra overrides for every run (e.g. sim.impratio=10)")
     args = ap.parse_args()
@@ -232,14 +249,20 @@ def main() -> None:
     if unknown:
         raise SystemExit(f"unknown sequences {unknown}; the suite has {list(sequences)}")
     methods = [m for m in args.methods.split(",") if m]
+    try:
+        seeds = tuple(dict.fromkeys(int(x) for x in args.seeds.split(",") if x.strip()))
+    except ValueError:
+        raise SystemExit(f"--seeds {args.seeds!r}: expected comma-separated integers, e.g. 0,1,2") from None
+    if not seeds or min(seeds) < 0:
+        raise SystemExit(f"--seeds {args.seeds!r}: expected at least one seed, none negative")
     args.out.mkdir(parents=True, exist_ok=True)
     if not args.table_only:
         clips = make_clips(args.out, names, args.suite)
-        jobs = [(n, m) for n in names for m in methods]
+        jobs = [(n, m, k) for k in seeds for n in names for m in methods]
         print(f"transfer suite {args.suite}: {len(jobs)} runs, {args.jobs} at a time, {args.frames} frames each")
         with ThreadPoolExecutor(args.jobs) as pool:
             list(pool.map(lambda job: run_one(clips, args.out, *job, args), jobs))
-    print(table(args.out, names, args.suite))
+    print(table(args.out, names, args.suite, seeds))
 
 
 if __name__ == "__main__":

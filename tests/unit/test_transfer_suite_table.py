@@ -1,0 +1,69 @@
+"""The transfer suite's table over several seeds: every (sequence, seed) run counts, Retarget-Only once per clip."""
+
+import importlib.util
+import json
+from pathlib import Path
+
+import pytest
+
+SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "transfer_suite.py"
+
+
+@pytest.fixture(scope="module")
+def suite():
+    spec = importlib.util.spec_from_file_location("transfer_suite", SCRIPT)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _episode(method: str, success: bool, bimanual: bool, frame: int | None = None) -> dict:
+    errors = {"E_r": 5.0, "E_t": 0.5, "E_j": 2.0, "E_ft": 2.0, "E_a": float("nan")}
+    return {
+        "method": method,
+        "bimanual": bimanual,
+        "success": success,
+        "failure": "" if success else "object",
+        "failure_frame": None if success else frame,
+        "seq_len": 100,
+        **errors,
+    }
+
+
+def _write(run_dir: Path, method: str, success: bool, bimanual: bool, frames: int = 300_000) -> None:
+    run_dir.mkdir(parents=True)
+    episodes = [_episode(method, success, bimanual, 40), _episode("retarget_only", False, bimanual, 9)]
+    result = {"report": {"episodes": episodes}, "suite_wall_s": 100.0}
+    if success:
+        result["first_success"] = {"frames": frames}
+    (run_dir / "result.json").write_text(json.dumps(result))
+
+
+def test_seed_zero_keeps_the_single_seed_layout(suite, tmp_path):
+    assert suite.run_dir_of(tmp_path, "clip", "maniptrans", 0) == tmp_path / "runs" / "clip" / "maniptrans"
+    assert suite.run_dir_of(tmp_path, "clip", "rl_only", 2) == tmp_path / "runs" / "clip" / "rl_only-seed2"
+
+
+def test_the_success_rate_counts_every_seed_and_retarget_only_once(suite, tmp_path):
+    names = ["single_a", "bimanual_b"]
+    _write(suite.run_dir_of(tmp_path, "single_a", "maniptrans", 0), "maniptrans", True, False, 200_000)
+    _write(suite.run_dir_of(tmp_path, "single_a", "maniptrans", 1), "maniptrans", False, False)
+    _write(suite.run_dir_of(tmp_path, "bimanual_b", "maniptrans", 0), "maniptrans", False, True)
+    _write(suite.run_dir_of(tmp_path, "bimanual_b", "maniptrans", 1), "maniptrans", True, True, 400_000)
+    _write(suite.run_dir_of(tmp_path, "single_a", "retarget_residual", 1), "retarget_residual", True, False)
+    rows = {
+        line.split("|")[1].strip(): [c.strip() for c in line.split("|")[2:]]
+        for line in suite.table(tmp_path, names, seeds=(0, 1)).splitlines()
+        if line.startswith("| ") and not line.startswith("| method")
+    }
+    sr_single, sr_bi, *_, done, failures, wall, frames = rows["maniptrans"][:-1]
+    assert (sr_single, sr_bi, done) == ("50", "50", "4")
+    assert failures == "object@40/100 x2" and frames == "300k"
+    # Retarget-Only: once per sequence, from seed 0's ManipTrans runs
+    assert rows["retarget_only"][0:2] == ["0", "0"] and rows["retarget_only"][-5] == "2"
+    # a method run with one seed only: that run
+    assert rows["retarget_residual"][0:2] == ["100", "-"]
+    # the single-seed table reads seed 0 alone
+    single = suite.table(tmp_path, names).splitlines()
+    row = next(line for line in single if line.startswith("| maniptrans"))
+    assert row.split("|")[2:4] == [" 100 ", " 0 "]
