@@ -71,6 +71,10 @@ def main() -> None:
         f"E_j {ev['E_j_cm']:.2f} cm, E_ft {ev['E_ft_cm']:.2f} cm, reached the end {ev['reached_end_rate']:.0%}"
     )
     print("paper: about 15 min on an RTX 4090 for a 60-frame single-hand sequence")
+    # the last whitespace table, for benchmarks/revision_compare.py (nan: no success within the budget)
+    print(f"\n{'sequence':>16}{'success_s':>11}{'success_frames':>16}{'train_fps':>11}{'run_s':>8}")
+    hit_s, hit_frames = (first["wall_s"], first["frames"]) if first else (float("nan"), float("nan"))
+    print(f"{args.sequence:>16}{hit_s:>11.1f}{hit_frames:>16.0f}{fps:>11.0f}{total:>8.1f}")
 
 
 if __name__ == "__main__":
