@@ -11,12 +11,13 @@ imitators for a fixed frame budget, stopping at the first successful determinist
 out Retarget-Only).
 
 The suite is resumable: each (sequence, method) run leaves ``<out>/runs/<sequence>/<method>/result.json`` and is
-skipped when rerun; jobs run one single-thread process per core (``--jobs``). One seed's result is noisy (on
-``single_box_2s`` and ``single_cyl_4s`` a method that succeeds with one seed fails with another): ``--seeds 0,1``
-trains every (sequence, method) once per seed (``<method>-seed<k>`` beside seed 0's folder) and the SR counts every
-run. The sequences are regenerated
+skipped when rerun; jobs run one single-thread process per core (``--jobs``). The sequences are regenerated
 deterministically from :data:`SUITE` and checked against the digests in ``<out>/suite.json``: tuning cannot change
 them silently (bump :data:`SUITE_VERSION` when the list or the generator changes on purpose).
+
+One seed's result is noisy (on ``single_box_2s`` and ``single_cyl_4s`` a method that succeeds with one seed fails
+with another): ``--seeds 0,1`` trains every (sequence, method) once per seed (``<method>-seed<k>`` beside seed 0's
+folder) and the SR counts every run.
 
 ``--suite articulated`` runs the articulated suite instead (issue #16: box lids, laptops, bottle caps; generated
 clips as npz, E_a in the table).
@@ -150,8 +151,8 @@ def run_one(clips: Path, out: Path, name: str, method: str, seed: int, args) -> 
     wall = time.perf_counter() - t
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / "stdout.log").write_text(proc.stdout + proc.stderr)
+    where = f"{name}/{run_dir.name}"
     if proc.returncode != 0 or not result_file.is_file():
-        where = f"{run_dir.parent.name}/{run_dir.name}"
         print(f"  {where}: failed (exit {proc.returncode}); see {run_dir / 'stdout.log'}", flush=True)
         return None
     result = json.loads(result_file.read_text())
@@ -159,7 +160,7 @@ def run_one(clips: Path, out: Path, name: str, method: str, seed: int, args) -> 
     tmp = result_file.with_name(f"result.{os.getpid()}.tmp")
     tmp.write_text(json.dumps(result))
     tmp.replace(result_file)
-    print(f"  {run_dir.parent.name}/{run_dir.name}: done in {wall:.0f} s", flush=True)
+    print(f"  {where}: done in {wall:.0f} s", flush=True)
     return result
 
 
