@@ -8,7 +8,8 @@ keypoints off the skin, hand size varied) and run through the main job's pipelin
 ``python -m maniptrans stage=transfer data=tracks data.unit_scale=0.001 stage.sequence=<name>`` with the bundled
 imitators for a fixed frame budget, stopping at the first successful deterministic rollout
 (``stage.base=imitator`` ManipTrans, ``none`` RL-Only, ``retarget`` Retarget+Residual; every transfer also rolls
-out Retarget-Only).
+out Retarget-Only). ``--methods maniptrans_wrist_pd`` adds ManipTrans with a wrist PD in its base
+(``stage.base=imitator_wrist_pd``, a departure from the paper).
 
 The suite is resumable: each (sequence, method) run leaves ``<out>/runs/<sequence>/<method>/result.json`` and is
 skipped when rerun; jobs run one single-thread process per core (``--jobs``). The sequences are regenerated
@@ -72,8 +73,15 @@ ARTICULATED_SUITE = {
     "bottle_cap_5s": ("bottle_cap", 72, 5.0, ("cylinder",)),
 }
 SUITES = {"capture": (SUITE, SUITE_VERSION), "articulated": (ARTICULATED_SUITE, ARTICULATED_VERSION)}
-METHODS = {"maniptrans": "imitator", "rl_only": "none", "retarget_residual": "retarget"}
-ROW_ORDER = ("maniptrans", "retarget_only", "rl_only", "retarget_residual")
+#: method -> stage.base; maniptrans_wrist_pd (the imitators plus a wrist PD, a departure) runs on request only
+METHODS = {
+    "maniptrans": "imitator",
+    "rl_only": "none",
+    "retarget_residual": "retarget",
+    "maniptrans_wrist_pd": "imitator_wrist_pd",
+}
+DEFAULT_METHODS = ("maniptrans", "rl_only", "retarget_residual")  # the paper's Table 1 (and Retarget-Only)
+ROW_ORDER = ("maniptrans", "retarget_only", "rl_only", "retarget_residual", "maniptrans_wrist_pd")
 
 
 def make_clips(out: Path, names: list[str], suite: str = "capture") -> Path:
@@ -203,6 +211,8 @@ def table(out: Path, names: list[str], suite: str = "capture", seeds: tuple[int,
     ]
     for method in ROW_ORDER:
         eps = episodes[method]
+        if not eps and method not in (*DEFAULT_METHODS, "retarget_only"):
+            continue  # a method on request only, not run
         single = [e for e in eps if not e["bimanual"]]
         bi = [e for e in eps if e["bimanual"]]
         ok = [e for e in eps if e["success"]]
@@ -234,7 +244,7 @@ def main() -> None:
     ap.add_argument("--frames", type=int, default=500_000, help="training frame budget per (sequence, method)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel single-thread runs")
     ap.add_argument("--only", default="", help="comma-separated sequence names (default: all)")
-    ap.add_argument("--methods", default=",".join(METHODS))
+    ap.add_argument("--methods", default=",".join(DEFAULT_METHODS), help=f"comma-separated, of {list(METHODS)}")
     ap.add_argument("--embodiment", default="inspire")
     ap.add_argument(
         "--seeds", default="0", help="comma-separated training seeds (seed and stage.env.seed); SR counts every run"
@@ -250,6 +260,8 @@ def main() -> None:
     if unknown:
         raise SystemExit(f"unknown sequences {unknown}; the suite has {list(sequences)}")
     methods = [m for m in args.methods.split(",") if m]
+    if bad := [m for m in methods if m not in METHODS]:
+        raise SystemExit(f"--methods: unknown {bad}; expected some of {list(METHODS)}")
     try:
         seeds = tuple(dict.fromkeys(int(x) for x in args.seeds.split(",") if x.strip()))
     except ValueError:

@@ -238,21 +238,28 @@ def _train_residual(cfg: DictConfig, run_dir: Path, seq=None, emb=None) -> Train
     from maniptrans.envs.config import evaluation_env_config
     from maniptrans.envs.reference import retargeted_inits
     from maniptrans.envs.tracking import TrackingEnv
-    from maniptrans.rl.train import RESIDUAL_BASES, TrainingRun, build_residual_policy, train
+    from maniptrans.rl.train import (
+        BASE_OBSERVATIONS,
+        IMITATOR_BASES,
+        RESIDUAL_BASES,
+        TrainingRun,
+        build_residual_policy,
+        train,
+    )
 
     emb = emb or load_embodiment_from_cfg(cfg)
     seq = seq if seq is not None else select_sequence(cfg, load_data(cfg.data))
     inits = retargeted_inits(emb, [seq], seq.sides)
     base = cfg.stage.base
     env_cfg = cfg.stage.env
-    if base == "retarget":  # the residual corrects the retargeted action, which the env then observes
+    if base in BASE_OBSERVATIONS:  # the base reads an observation group (the retargeted action, the wrist PD)
         from maniptrans.envs.config import env_config_with
-        from maniptrans.envs.tasks import with_retarget_observation
+        from maniptrans.envs.tasks import with_base_observations
 
-        env_cfg = env_config_with(env_cfg, task=with_retarget_observation(env_cfg.task))
+        env_cfg = env_config_with(env_cfg, task=with_base_observations(env_cfg.task, BASE_OBSERVATIONS[base][0]))
     env = TrackingEnv(emb, [seq], env_cfg, cfg.sim, seq.sides, inits, cfg.objects)
     paths = {"right": cfg.stage.imitator_ckpt.right, "left": cfg.stage.imitator_ckpt.left}
-    if base != "imitator":
+    if base not in IMITATOR_BASES:
         paths = {}
     policy = build_residual_policy(env, cfg.algo.network, paths, base=base)
     algo = OmegaConf.merge(cfg.algo, {"warmup_epochs": max(cfg.algo.warmup_epochs, cfg.stage.warmup_epochs)})

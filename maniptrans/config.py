@@ -72,6 +72,7 @@ class ResidualBase(enum.StrEnum):
     nothing (RL-Only)."""
 
     imitator = "imitator"
+    imitator_wrist_pd = "imitator_wrist_pd"  # the imitators plus the retargeted wrist PD (a departure)
     retarget = "retarget"
     none = "none"
 
@@ -648,8 +649,10 @@ class ResidualStageConfig(TrainStageConfig):
     imitator_ckpt: ImitatorCheckpoints = field(default_factory=ImitatorCheckpoints)
     sequence: str | None = None  # name of the sequence in ``data`` to train on (default: the first with objects)
     warmup_epochs: int = 10  # linear learning-rate warm-up from 1e-6 (iterations)
-    # what the residual corrects: imitator (ManipTrans), retarget (the Retarget+Residual baseline: the retargeted
-    # action, observed through env task residual_retarget) or none (the RL-Only baseline: no imitator)
+    # what the residual corrects: imitator (ManipTrans), imitator_wrist_pd (the imitators plus the retargeted
+    # action's wrist PD: a departure that stiffens the wrists under a held object's weight), retarget (the
+    # Retarget+Residual baseline: the retargeted action, observed through env task residual_retarget) or none (the
+    # RL-Only baseline: no imitator)
     base: ResidualBase = ResidualBase.imitator
     # stage=transfer: what to write after training (maniptrans.export.report): table, export, video, plots
     outputs: list[str] = field(default_factory=list)

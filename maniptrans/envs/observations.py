@@ -118,6 +118,17 @@ def articulation(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
     return torch.cat([s.art_q, s.art_dq, r["art_q"] - s.art_q, r["art_dq"] - s.art_dq], -1)
 
 
+def wrist_pd(s: SimState, r: dict, gains: tuple[float, float, float, float] = RETARGET_WRIST_GAINS) -> torch.Tensor:
+    """Per hand, ``(N, H, 6)`` in wrist-command units clamped to [-1, 1]: the force ``kp (p_ref - p) + kd (v_ref -
+    v)`` and torque ``kr rotvec(q_ref q^-1) + kw (w_ref - w)`` towards the next frame's retargeted root pose
+    (``r["root_pos"]``, ``r["root_quat"]``); ``gains`` are ``(kp 1/m, kd s/m, kr 1/rad, kw s/rad)``."""
+    kp, kd, kr, kw = gains
+    force = kp * (r["root_pos"] - s.root_pos) + kd * (r["wrist_lin_vel"] - s.root_lin_vel)
+    rot_err = quat_to_rotvec(quat_mul(r["root_quat"], quat_conj(s.root_quat)))
+    torque = kr * rot_err + kw * (r["wrist_ang_vel"] - s.root_ang_vel)
+    return torch.cat([force, torque], -1).clamp(-1, 1)
+
+
 def retarget_action(
     s: SimState, r: dict, c: ObsContext, gains: tuple[float, float, float, float] = RETARGET_WRIST_GAINS
 ) -> torch.Tensor:
@@ -125,14 +136,17 @@ def retarget_action(
     ``[wrist force (3), wrist torque (3), joints (n)]`` in action units.
 
     Joints: the retargeted angles of the next frame ``r["q"]`` mapped to [-1, 1] by the joint limits. Wrist:
-    ``kp (p_ref - p) + kd (v_ref - v)`` and ``kr rotvec(q_ref q^-1) + kw (w_ref - w)`` towards the retargeted root
-    pose of the next
-    frame (``r["root_pos"]``, ``r["root_quat"]``), clamped to [-1, 1].
+    :func:`wrist_pd` with ``gains``.
     """
-    kp, kd, kr, kw = gains
     lo, hi = c.joint_limits[..., 0].to(s.q), c.joint_limits[..., 1].to(s.q)
     joints = (2 * (r["q"] - lo) / (hi - lo).clamp_min(1e-9) - 1).clamp(-1, 1)
-    force = kp * (r["root_pos"] - s.root_pos) + kd * (r["wrist_lin_vel"] - s.root_lin_vel)
-    rot_err = quat_to_rotvec(quat_mul(r["root_quat"], quat_conj(s.root_quat)))
-    torque = kr * rot_err + kw * (r["wrist_ang_vel"] - s.root_ang_vel)
-    return _flat(torch.cat([torch.cat([force, torque], -1).clamp(-1, 1), joints], -1))
+    return _flat(torch.cat([wrist_pd(s, r, gains), joints], -1))
+
+
+def wrist_feedback(
+    s: SimState, r: dict, c: ObsContext, gains: tuple[float, float, float, float] = (30.0, 0.0, 0.0, 0.0)
+) -> torch.Tensor:
+    """Per hand ``[wrist force (3), wrist torque (3)]``: :func:`wrist_pd` towards the retargeted root pose, by
+    default on the position only (the base ``imitator_wrist_pd`` adds it to the imitators' wrist commands:
+    ``conf/task/residual_wrist_pd.yaml`` says why)."""
+    return _flat(wrist_pd(s, r, gains))

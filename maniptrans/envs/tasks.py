@@ -198,16 +198,19 @@ def build_task(node: str | Mapping, where: str = "stage.env.task") -> Task:
     )
 
 
-def with_retarget_observation(task: str | Mapping) -> dict:
-    """A residual task node turned into Retarget+Residual's: the name and the ``retarget_action`` observation group
-    of ``conf/task/residual_retarget.yaml`` added to it (keeping every change the node has)."""
+def with_base_observations(task: str | Mapping, base_task: str) -> dict:
+    """A residual task node turned into the one a residual base reads: the name and the observation groups of
+    ``conf/task/<base_task>.yaml`` (e.g. ``residual_retarget``: ``retarget_action``) added to it, keeping every
+    change the node has. A group the node already gives (e.g. a whole
+    ``+stage.env.task.observations.wrist_feedback={_target_: ..., gains: [...]}``) stays as the node has it."""
     node = resolve_task_node(task)
-    extra = task_config("residual_retarget")
+    extra = task_config(base_task)
     node["name"] = extra["name"]
-    node["observations"] = {
-        **(node.get("observations") or {}),
-        **{"retarget_action": extra["observations"]["retarget_action"]},
-    }
+    observations = dict(node.get("observations") or {})
+    for group, entry in (extra.get("observations") or {}).items():
+        if observations.get(group) is None:
+            observations[group] = entry
+    node["observations"] = observations
     return node
 
 

@@ -19,7 +19,7 @@ from torch import nn
 from maniptrans.envs.tracking import TrackingEnv
 from maniptrans.rl.checkpoint import latest_checkpoint, load_checkpoint
 from maniptrans.rl.networks import build_actor
-from maniptrans.rl.train import build_residual_policy, group_dims, load_imitator
+from maniptrans.rl.train import IMITATOR_BASES, RESIDUAL_BASES, build_residual_policy, group_dims, load_imitator
 
 #: ``(env, checkpoint payload, path) -> actor network`` (``parts -> (loc, scale)``, weights not yet loaded)
 ActorBuilder = Callable[[TrackingEnv, dict, Path], nn.Module]
@@ -29,6 +29,7 @@ ACTOR_BUILDERS: dict[tuple[str, str | None], ActorBuilder] = {}
 DEFAULT_METHOD_NAMES: dict[tuple[str, str | None], str] = {
     ("imitator", None): "imitator",
     ("residual", "imitator"): "maniptrans",
+    ("residual", "imitator_wrist_pd"): "maniptrans_wrist_pd",
     ("residual", "none"): "rl_only",
     ("residual", "retarget"): "retarget_residual",
 }
@@ -72,7 +73,7 @@ def _residual_actor(env: TrackingEnv, ck: dict, path: Path) -> nn.Module:
     meta = ck["meta"]
     base = policy_kind(meta)[1]
     imitators = None
-    if base == "imitator":
+    if base in IMITATOR_BASES:
         imitators = meta.get("imitators") or {}
         for side in env.sides:
             if not imitators.get(side) or not Path(imitators[side]).exists():
@@ -84,7 +85,7 @@ def _residual_actor(env: TrackingEnv, ck: dict, path: Path) -> nn.Module:
     return build_residual_policy(env, OmegaConf.create(meta["network"]), imitators, **kwargs).actor_net
 
 
-for _base in ("imitator", "none", "retarget"):
+for _base in RESIDUAL_BASES:
     register_actor_builder("residual", _base)(_residual_actor)
 
 

@@ -50,6 +50,37 @@ class ImitatorBase(nn.Module):
         return torch.cat([im(*groups[: self.n_groups]) for im in self.imitators], -1)
 
 
+class WristFeedbackBase(nn.Module):
+    """The frozen imitators' actions plus a wrist feedback group added to every hand's wrist commands: ``(B, A)``.
+
+    The feedback is the ``wrist_feedback`` observation group (``(B, H * 6)``: a proportional pull towards the
+    retargeted root pose, :func:`maniptrans.envs.observations.wrist_feedback`); the imitators' joint commands are
+    kept. An imitator trained on the hand alone holds a box of 0.5-1.5 kg between two hands several cm below its
+    wrist targets (its wrist feedback is its own, and the box's weight is a load it never met); the added
+    feedback stiffens the wrists against that load.
+
+    Args:
+        imitators: the frozen imitators (:class:`ImitatorBase`).
+        index: position of the feedback group among the observation groups.
+        wrist_columns: ``(H * 6,)`` the action columns of the hands' wrist commands, in the group's order.
+    """
+
+    def __init__(self, imitators: ImitatorBase, index: int, wrist_columns: torch.Tensor):
+        super().__init__()
+        self.imitators, self.index = imitators, index
+        self.register_buffer("wrist_columns", wrist_columns.long().clone(), persistent=False)
+
+    def forward(self, *groups: torch.Tensor) -> torch.Tensor:
+        return self.imitators(*groups).index_add(1, self.wrist_columns, groups[self.index])
+
+
+def wrist_columns(action_dim: int, num_hands: int) -> torch.Tensor:
+    """``(H * 6,)`` the columns of each hand's six wrist commands (actions are ``[wrist (6), joints (n)]`` per
+    hand, hands concatenated)."""
+    per_hand = action_dim // num_hands
+    return (torch.arange(num_hands)[:, None] * per_hand + torch.arange(6)).flatten()
+
+
 class GroupBase(nn.Module):
     """An observation group used as the base action as it is (e.g. ``retarget_action``, ``(B, A)``)."""
 

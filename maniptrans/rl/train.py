@@ -37,7 +37,15 @@ from maniptrans.rl.networks import (
 from maniptrans.rl.normalization import RunningNorm
 from maniptrans.rl.overlap import OverlappedCollector
 from maniptrans.rl.ppo import PPO, Timer, stop_early
-from maniptrans.rl.residual import FrozenImitator, GroupBase, ImitatorBase, ResidualPolicyNet, ZeroBase
+from maniptrans.rl.residual import (
+    FrozenImitator,
+    GroupBase,
+    ImitatorBase,
+    ResidualPolicyNet,
+    WristFeedbackBase,
+    ZeroBase,
+    wrist_columns,
+)
 
 log = logging.getLogger(__name__)
 IMITATOR_GROUPS = ("proprio", "privileged", "target")
@@ -124,7 +132,21 @@ def load_imitator(path: str | Path) -> tuple[NormalizedInput, dict]:
     return policy, meta
 
 
-RESIDUAL_BASES = {"imitator": "maniptrans", "retarget": "retarget_residual", "none": "rl_only"}  # base -> method
+#: base -> method name
+RESIDUAL_BASES = {
+    "imitator": "maniptrans",
+    "imitator_wrist_pd": "maniptrans_wrist_pd",
+    "retarget": "retarget_residual",
+    "none": "rl_only",
+}
+#: bases built on the frozen imitators (they need stage.imitator_ckpt)
+IMITATOR_BASES = ("imitator", "imitator_wrist_pd")
+#: base -> (the task file whose observation groups the base reads, the group): the env's task gets them
+#: (:func:`maniptrans.envs.tasks.with_base_observations`)
+BASE_OBSERVATIONS = {
+    "retarget": ("residual_retarget", "retarget_action"),
+    "imitator_wrist_pd": ("residual_wrist_pd", "wrist_feedback"),
+}
 
 
 def _frozen_imitators(env: TrackingEnv, imitator_paths: dict[str, str], dims: dict[str, int]) -> list[FrozenImitator]:
@@ -160,21 +182,26 @@ def build_residual_policy(
         env: the residual-task env (``residual_retarget`` for ``base="retarget"``).
         net_cfg: network sizes.
         imitator_paths: imitator checkpoint per side (``base="imitator"`` only).
-        base: ``"imitator"`` (ManipTrans: frozen imitators, one per side), ``"retarget"`` (Retarget+Residual: the
-            env's ``retarget_action`` observation) or ``"none"`` (RL-Only: the correction alone).
+        base: ``"imitator"`` (ManipTrans: frozen imitators, one per side), ``"imitator_wrist_pd"`` (the imitators
+            plus the env's ``wrist_feedback`` observation: :class:`WristFeedbackBase`), ``"retarget"``
+            (Retarget+Residual: the env's ``retarget_action`` observation) or ``"none"`` (RL-Only: the correction
+            alone).
     """
     if base not in RESIDUAL_BASES:
         raise ValueError(f"residual base '{base}': expected one of {sorted(RESIDUAL_BASES)}")
     dims = group_dims(env)
     groups = [g for g in IMITATOR_GROUPS if g in dims] + [g for g in dims if g not in IMITATOR_GROUPS]
-    if base == "imitator":
+    if base in BASE_OBSERVATIONS and (need := BASE_OBSERVATIONS[base])[1] not in dims:
+        raise ValueError(
+            f"base '{base}' needs the env's '{need[1]}' observation (env.task={need[0]}); "
+            f"task '{env.task.name}' has {sorted(dims)}"
+        )
+    if base in IMITATOR_BASES:
         base_net = ImitatorBase(_frozen_imitators(env, imitator_paths or {}, dims), len(IMITATOR_GROUPS))
+        if base == "imitator_wrist_pd":
+            cols = wrist_columns(env.action_dim, len(env.sides))
+            base_net = WristFeedbackBase(base_net, groups.index("wrist_feedback"), cols)
     elif base == "retarget":
-        if "retarget_action" not in dims:
-            raise ValueError(
-                f"base 'retarget' needs the env's 'retarget_action' observation (env.task=residual_retarget); "
-                f"task '{env.task.name}' has {sorted(dims)}"
-            )
         base_net = GroupBase(groups.index("retarget_action"))
     else:
         base_net = ZeroBase(env.action_dim)

@@ -79,3 +79,42 @@ def test_a_clamped_base_lets_the_correction_act_on_joints_the_base_drives_past_t
     assert build_residual_policy(env, on, base="none").actor_net.clamp_base
     old = OmegaConf.create({k: v for k, v in OmegaConf.to_container(NET).items() if k != "clamp_base"})
     assert not build_residual_policy(env, old, base="none").actor_net.clamp_base  # checkpoints from before it
+
+
+def test_the_wrist_pd_base_adds_the_wrist_feedback_to_the_imitators_wrists_only():
+    """``imitator_wrist_pd``: the imitator's joints as they are, its wrist commands plus the ``wrist_feedback``
+    observation (a proportional pull towards the retargeted root pose)."""
+    from maniptrans.config import project_root
+    from maniptrans.envs.observations import wrist_pd
+    from maniptrans.rl.residual import wrist_columns
+
+    env = _env("residual_wrist_pd")
+    paths = {"right": str(project_root() / "embodiments" / "mano" / "imitator_right.pt")}
+    plain = build_residual_policy(env, NET, paths, base="imitator")
+    pd = build_residual_policy(env, NET, paths, base="imitator_wrist_pd")
+    td = env.reset()
+    for _ in range(3):  # off the reference: a wrist error for the feedback to act on
+        td = env.step(td.set("action", torch.full((td.shape[0], env.action_dim), 0.5)))["next"]
+    imitator = plain.actor_net.base_action(*[td["observation", g] for g in plain.groups])
+    with_pd = pd.actor_net.base_action(*[td["observation", g] for g in pd.groups])
+    feedback = wrist_pd(env.state, env.reference(env.t + 1), (30.0, 0.0, 0.0, 0.0))[:, 0]  # (N, 6), the one hand
+    assert torch.allclose(with_pd[:, 6:], imitator[:, 6:])  # joints: the imitator's
+    assert torch.allclose(with_pd[:, :6], imitator[:, :6] + feedback, atol=1e-5)
+    assert feedback.abs().max() > 0.05  # the feedback does act
+    assert wrist_columns(2 * (6 + 4), 2).tolist() == [0, 1, 2, 3, 4, 5, 10, 11, 12, 13, 14, 15]
+    with pytest.raises(ValueError, match="residual_wrist_pd"):
+        build_residual_policy(_env("residual"), NET, paths, base="imitator_wrist_pd")
+
+
+def test_a_base_observation_group_the_task_already_gives_is_kept():
+    from maniptrans.envs.tasks import resolve_task_node, with_base_observations
+
+    node = resolve_task_node("residual")
+    mine = {"_target_": "maniptrans.envs.observations.wrist_feedback", "_partial_": True, "gains": [60.0, 0, 6.0, 0]}
+    node["observations"]["wrist_feedback"] = mine
+    node["rewards"]["power"] = None
+    task = with_base_observations(node, "residual_wrist_pd")
+    assert task["name"] == "residual_wrist_pd" and task["observations"]["wrist_feedback"] == mine
+    assert task["rewards"]["power"] is None
+    added = with_base_observations("residual", "residual_wrist_pd")["observations"]["wrist_feedback"]
+    assert added["gains"] == [30.0, 0.0, 0.0, 0.0]
