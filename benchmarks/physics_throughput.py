@@ -40,9 +40,10 @@ VENDOR = {
 }
 
 
-def scene_model(emb: Embodiment) -> tuple[mujoco.MjModel, np.ndarray]:
+def scene_model(emb: Embodiment, sim: SimConfig | None = None) -> tuple[mujoco.MjModel, np.ndarray]:
+    """The bimanual scene with a box under ``sim`` (default settings when None) and random in-limit finger targets."""
     box = RigidObject.from_mesh("box", make_mesh("box", [0.05, 0.05, 0.08]))
-    scene = build_scene(emb, ("right", "left"), [box])
+    scene = build_scene(emb, ("right", "left"), [box], sim)
     rng = np.random.default_rng(0)
     ctrl = np.zeros(scene.model.nu)
     for h in scene.hands.values():

@@ -140,7 +140,7 @@ def style_hand(body: mujoco.MjsBody, side: str, emb: Embodiment, sim: SimConfig)
         g.contype, g.conaffinity = bit, affinity
         g.friction = [sim.friction.hand, sim.friction.hand_torsional, g.friction[2]]
         g.condim = sim.condim
-        _set_contact_softness(g, sim)
+        set_contact_softness(g, sim)
         g.group = 2  # rendered by default (groups 0-2)
         g.rgba = [0.85, 0.75, 0.62, 1.0] if side == "right" else [0.62, 0.72, 0.85, 1.0]
     for j in body.find_all(mujoco.mjtObj.mjOBJ_JOINT):
@@ -218,10 +218,10 @@ def _add_hulls(spec: mujoco.MjSpec, body: mujoco.MjsBody, obj: RigidObject, sim:
             rgba=[0.35, 0.6, 0.35, 1.0],
             group=1,
         )
-        _set_contact_softness(geom, sim)
+        set_contact_softness(geom, sim)
 
 
-def _set_contact_softness(geom, sim: SimConfig) -> None:
+def set_contact_softness(geom, sim: SimConfig) -> None:
     """``sim.contact_solref``/``contact_solimp`` on a hand or object geom (both sides of a contact get them, so
     MuJoCo's mixing keeps the values)."""
     if sim.contact_solref is not None:

@@ -1,0 +1,116 @@
+"""How fast a squeezed object slides out of a grip under each contact setting, and what the setting costs.
+
+A 30 x 20 x 20 cm box of 1 kg is held between two plates pushed inward with ``--forces`` newtons each, under
+gravity, with the project's physics options (``maniptrans.sim.scene.set_options``) and friction (plates: the hand
+friction, box: the object friction, as in every scene). After 1 s of settling the box's fall over the next 2 s is
+reported as a slide speed (cm/s): a firm grip should give 0. Then the bimanual Inspire scene with a box
+(``physics_throughput.py``'s) is stepped single-threaded under each setting, and its steps/s are printed next to
+the default's, measured side by side in one run.
+
+MuJoCo's contacts are soft: with pyramidal cones and ``impratio`` 1 (MuJoCo's defaults and the project's) a
+grasped object creeps out of the grip at a speed that more squeeze does not reduce; MuJoCo recommends elliptic cones
+with a larger ``impratio`` for grasping, and ``noslip_iterations`` removes the slip.
+
+Usage: python benchmarks/contact_creep.py [--forces 5 20] [--settings "" "sim.cone=elliptic sim.impratio=10" ...]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import mujoco
+import numpy as np
+from omegaconf import OmegaConf
+from physics_throughput import scene_model
+
+from maniptrans.config import SimConfig
+from maniptrans.embodiments import load_embodiment
+from maniptrans.sim.scene import set_contact_softness, set_options
+
+DEFAULT_SETTINGS = (
+    "",
+    "sim.cone=elliptic sim.impratio=10",
+    "sim.noslip_iterations=10",
+    "sim.cone=elliptic sim.impratio=10 sim.noslip_iterations=10",
+)
+
+
+def sim_config(setting: str) -> SimConfig:
+    """``SimConfig`` with ``setting``'s ``sim.<key>=<value>`` overrides (space-separated) applied."""
+    overrides = [o.removeprefix("sim.") for o in setting.split()]
+    cfg = OmegaConf.merge(OmegaConf.structured(SimConfig), OmegaConf.from_dotlist(overrides))
+    return OmegaConf.to_object(cfg)
+
+
+def squeeze_model(sim: SimConfig, force: float) -> mujoco.MjModel:
+    """Two 0.5 kg plates on horizontal slides, each pushed towards a 1 kg box with ``force`` N."""
+    spec = mujoco.MjSpec()
+    set_options(spec, sim)
+    hand_friction = [sim.friction.hand, sim.friction.hand_torsional, 0.0001]
+    for name, x, gear in (("left", -0.16, 1.0), ("right", 0.16, -1.0)):
+        body = spec.worldbody.add_body(name=name, pos=[x, 0, 0.5])
+        body.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[1, 0, 0], damping=5.0)
+        plate = body.add_geom(
+            type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.01, 0.05, 0.05], mass=0.5, friction=hand_friction, condim=sim.condim
+        )
+        set_contact_softness(plate, sim)
+        spec.add_actuator(target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT, gear=[gear, 0, 0, 0, 0, 0])
+    box = spec.worldbody.add_body(name="box", pos=[0, 0, 0.5])
+    box.add_freejoint()
+    geom = box.add_geom(
+        type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.15, 0.1, 0.1], mass=1.0, friction=[sim.friction.object, 0.005, 0.0001]
+    )
+    set_contact_softness(geom, sim)
+    model = spec.compile()
+    model.actuator_ctrlrange[:] = [-1e3, 1e3]
+    return model
+
+
+def slide_speed(sim: SimConfig, force: float) -> float:
+    """The box's downward speed (cm/s) over 2 s after 1 s of settling in the squeeze."""
+    model = squeeze_model(sim, force)
+    data = mujoco.MjData(model)
+    data.ctrl[:] = force
+    steps = round(1.0 / model.opt.timestep)
+    mujoco.mj_step(model, data, nstep=steps)
+    z0 = data.body("box").xpos[2]
+    mujoco.mj_step(model, data, nstep=2 * steps)
+    return 100 * (z0 - data.body("box").xpos[2]) / 2.0
+
+
+def scene_steps_per_s(sim: SimConfig, nstep: int) -> float:
+    """Single-thread ``mj_step`` rate of the bimanual Inspire scene with a box under ``sim``."""
+    model, ctrl = scene_model(load_embodiment("inspire"), sim)
+    data = mujoco.MjData(model)
+    data.ctrl[:] = ctrl
+    mujoco.mj_step(model, data, nstep=20)
+    t = time.perf_counter()
+    mujoco.mj_step(model, data, nstep=nstep)
+    return nstep / (time.perf_counter() - t)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--forces", type=float, nargs="+", default=[5.0, 20.0], help="squeeze per plate (N)")
+    ap.add_argument("--settings", nargs="+", default=list(DEFAULT_SETTINGS), help='"" is the project default')
+    ap.add_argument("--steps", type=int, default=2000, help="scene steps timed per setting and round")
+    ap.add_argument("--rounds", type=int, default=3, help="alternating timing rounds (medians printed)")
+    args = ap.parse_args()
+    sims = {s: sim_config(s) for s in args.settings}
+    rates: dict[str, list[float]] = {s: [] for s in sims}
+    for _ in range(args.rounds):
+        for s, sim in sims.items():
+            rates[s].append(scene_steps_per_s(sim, args.steps))
+    base = float(np.median(rates[args.settings[0]]))
+    head = " | ".join(f"slide at {f:g} N (cm/s)" for f in args.forces)
+    print(f"| setting | {head} | scene steps/s | vs {args.settings[0] or 'default'} |")
+    print("|---|" + "---:|" * (len(args.forces) + 2))
+    for s, sim in sims.items():
+        speeds = " | ".join(f"{slide_speed(sim, f):.2f}" for f in args.forces)
+        rate = float(np.median(rates[s]))
+        print(f"| {s or 'default'} | {speeds} | {rate:,.0f} | x{rate / base:.2f} |")
+
+
+if __name__ == "__main__":
+    main()
