@@ -1,8 +1,8 @@
 """How fast a squeezed object slides out of a grip under each contact setting, and what the setting costs.
 
 A 30 x 20 x 20 cm box of 1 kg is held between two plates pushed inward with ``--forces`` newtons each, under
-gravity, with the project's physics options (``maniptrans.sim.scene.set_options``) and friction (plates: the hand
-friction, box: the object friction, as in every scene). After 1 s of settling the box's fall over the next 2 s is
+gravity, with the project's physics options and friction (plates: the hand friction, box: the object friction, as
+in every scene; ``maniptrans.sim.grip_probe``). After 1 s of settling the box's fall over the next 2 s is
 reported as a slide speed (cm/s): a firm grip should give 0. Then the bimanual Inspire scene with a box
 (``physics_throughput.py``'s) is stepped single-threaded under each setting, and its steps/s are printed next to
 the default's, measured side by side in one run.
@@ -26,7 +26,7 @@ from physics_throughput import scene_model
 
 from maniptrans.config import SimConfig
 from maniptrans.embodiments import load_embodiment
-from maniptrans.sim.scene import set_contact_softness, set_options
+from maniptrans.sim.grip_probe import slide_speed
 
 DEFAULT_SETTINGS = (
     "",
@@ -41,42 +41,6 @@ def sim_config(setting: str) -> SimConfig:
     overrides = [o.removeprefix("sim.") for o in setting.split()]
     cfg = OmegaConf.merge(OmegaConf.structured(SimConfig), OmegaConf.from_dotlist(overrides))
     return OmegaConf.to_object(cfg)
-
-
-def squeeze_model(sim: SimConfig, force: float) -> mujoco.MjModel:
-    """Two 0.5 kg plates on horizontal slides, each pushed towards a 1 kg box with ``force`` N."""
-    spec = mujoco.MjSpec()
-    set_options(spec, sim)
-    hand_friction = [sim.friction.hand, sim.friction.hand_torsional, 0.0001]
-    for name, x, gear in (("left", -0.16, 1.0), ("right", 0.16, -1.0)):
-        body = spec.worldbody.add_body(name=name, pos=[x, 0, 0.5])
-        body.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[1, 0, 0], damping=5.0)
-        plate = body.add_geom(
-            type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.01, 0.05, 0.05], mass=0.5, friction=hand_friction, condim=sim.condim
-        )
-        set_contact_softness(plate, sim)
-        spec.add_actuator(target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT, gear=[gear, 0, 0, 0, 0, 0])
-    box = spec.worldbody.add_body(name="box", pos=[0, 0, 0.5])
-    box.add_freejoint()
-    geom = box.add_geom(
-        type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.15, 0.1, 0.1], mass=1.0, friction=[sim.friction.object, 0.005, 0.0001]
-    )
-    set_contact_softness(geom, sim)
-    model = spec.compile()
-    model.actuator_ctrlrange[:] = [-1e3, 1e3]
-    return model
-
-
-def slide_speed(sim: SimConfig, force: float) -> float:
-    """The box's downward speed (cm/s) over 2 s after 1 s of settling in the squeeze."""
-    model = squeeze_model(sim, force)
-    data = mujoco.MjData(model)
-    data.ctrl[:] = force
-    steps = round(1.0 / model.opt.timestep)
-    mujoco.mj_step(model, data, nstep=steps)
-    z0 = data.body("box").xpos[2]
-    mujoco.mj_step(model, data, nstep=2 * steps)
-    return 100 * (z0 - data.body("box").xpos[2]) / 2.0
 
 
 def scene_steps_per_s(sim: SimConfig, nstep: int) -> float:
