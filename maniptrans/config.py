@@ -330,7 +330,10 @@ class SimConfig:
     iterations: int = 20
     cone: FrictionCone = FrictionCone.pyramidal  # friction cone (MuJoCo recommends elliptic for grasping)
     impratio: float = 1.0  # frictional-to-normal constraint impedance ratio (> 1 with elliptic cones: less slip)
-    noslip_iterations: int = 0  # MuJoCo's post-solver no-slip iterations (0: off)
+    # MuJoCo's post-solver no-slip iterations (0: off, MuJoCo's default). Without them a box squeezed between two
+    # hands creeps down 1.8 cm/s at any squeeze (benchmarks/contact_creep.py), and the policy raises the hands after it
+    # until the hand termination fires; with 10 the transfer suite's bimanual SR goes 12% -> 50% (README, "Contacts")
+    noslip_iterations: int = 10
     # hand contact dimensionality: 3 (sliding friction), 4 (+ torsional: a box held between two palms touches each
     # at about one point, and without torsional friction it pivots about the line joining them), 6 (+ rolling)
     condim: int = 3

@@ -22,3 +22,7 @@ def test_mujocos_default_contacts_let_a_squeezed_box_creep_whatever_the_squeeze(
 )
 def test_elliptic_cones_or_the_noslip_solver_hold_it(changes):
     assert abs(slide_speed(_sim(**changes), 5.0)) < 0.1
+
+
+def test_the_default_physics_holds_a_squeezed_box():
+    assert abs(slide_speed(SimConfig(), 5.0)) < 0.1
