@@ -107,10 +107,10 @@ def test_transfer_runs_on_a_30fps_two_hand_capture_clip_in_mm(tmp_path):
 
 @pytest.mark.slow
 def test_bundled_bimanual_lift_succeeds_on_a_deterministic_rollout(tmp_path):
-    """The main job on the bundled two-hand box lift (seed 0, one simulation thread as measured; about 6 minutes):
+    """The main job on the bundled two-hand box lift (seed 0, one simulation thread as measured; about 3 minutes):
     the trained policy rolls out the whole sequence within the paper's thresholds, Retarget-Only does not.
-    The paper's reward-slope stop is off: it ended this run at 262k frames before any success with the retrained
-    imitators (and at 287k with the first ones on two threads); without it the first success comes at 676k."""
+    The first success came at 184k frames with the noslip solver (the default), at 676k without it; the paper's
+    reward-slope stop is off: without the noslip solver it ended this run at 262k frames before any success."""
     run_dir = tmp_path / "transfer"
     run_app(
         [
