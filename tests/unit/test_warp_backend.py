@@ -5,7 +5,10 @@ solver tolerance is raised to >= 1e-6), so agreement is float32 round-off amplif
 knocking the box changes its spin slightly, and a contact that is just forming is found one step apart. Measured over
 40 steps (3 worlds): |dqpos| <= 1.2e-4 (the box quaternion, after a finger hit), |dxpos| <= 7e-6 m, contact-sensor
 force |df| <= 5e-3 N (at a contact forming; 1e-4 N otherwise). Asserted with a ~4-10x margin: qpos 1e-3, xpos
-1e-4 m, contact-sensor forces 2e-2 N + 5 % relative, contact counts within 1.
+1e-4 m, contact-sensor forces 2e-2 N + 5 % relative, contact counts within 1. These run without the noslip solver
+(``sim.noslip_iterations=0``); with it (the default, 10 iterations) MuJoCo-Warp's noslip stage resolves a finger
+hitting the box differently: |dqpos| jumps from 5e-4 to 7e-3 at that step and stays at 6-8e-3 over 40 steps
+(the same with 50 iterations), asserted below at 2e-2.
 
 Run time: ~12 s once MuJoCo-Warp's CPU kernels are in Warp's kernel cache (``~/.cache/warp``, or
 ``$WARP_CACHE_PATH``); the first run on a machine compiles them, ~100 s in all. Not marked slow for that one-time cost.
@@ -20,6 +23,7 @@ pytest.importorskip("mujoco_warp", reason="mujoco_warp (MuJoCo-Warp) is not inst
 
 import warp as wp  # noqa: E402
 
+from maniptrans.config import SimConfig  # noqa: E402
 from maniptrans.data.objects import RigidObject, make_mesh  # noqa: E402
 from maniptrans.embodiments import load_embodiment  # noqa: E402
 from maniptrans.sim.backend import TIME_ORIGIN  # noqa: E402
@@ -35,10 +39,17 @@ XPOS_TOL = 1e-4  # m
 FORCE_ATOL, FORCE_RTOL = 2e-2, 0.05  # N, relative
 
 
+NOSLIP_QPOS_TOL = 2e-2  # with the noslip solver (see above)
+
+
+def _scene(noslip_iterations: int):
+    box = RigidObject.from_mesh("box", make_mesh("box", [0.05, 0.05, 0.05]))
+    return build_scene(load_embodiment("mano"), ("right",), [box], SimConfig(noslip_iterations=noslip_iterations))
+
+
 @pytest.fixture(scope="module")
 def scene():
-    box = RigidObject.from_mesh("box", make_mesh("box", [0.05, 0.05, 0.05]))
-    return build_scene(load_embodiment("mano"), ("right",), [box])
+    return _scene(0)
 
 
 def _initial_state(scene, drop=(0.0, 0.02, 0.05), vx=(0.0, 0.3, -0.2)):
@@ -135,6 +146,18 @@ def test_rollout_matches_cpu_backend_with_contacts_and_friction(scene, reuse_sta
     # the box slid at different speeds on the table: friction differs per world
     vx = gpu.qvel[:, scene.objects["box"].dof.start]
     assert _err(cpu.qvel[:, scene.objects["box"].dof.start], vx) < 1e-2
+
+
+def test_rollout_with_the_noslip_solver_stays_close():
+    scene = _scene(10)
+    cpu, gpu = _pair(scene)
+    worst = 0.0
+    for _ in range(40):
+        assert not cpu.step().any() and not gpu.step().any()
+        worst = max(worst, _err(cpu.qpos, gpu.qpos))
+    assert gpu.m.opt.noslip_iterations == 10
+    assert worst < NOSLIP_QPOS_TOL
+    assert _err(cpu.xpos, gpu.xpos) < 1e-2  # m: every body within 1 cm
 
 
 def test_multiple_substeps_match(scene):
