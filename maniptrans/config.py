@@ -72,7 +72,7 @@ class ResidualBase(enum.StrEnum):
     nothing (RL-Only)."""
 
     imitator = "imitator"
-    imitator_wrist_pd = "imitator_wrist_pd"  # the imitators plus the retargeted wrist PD (a departure)
+    imitator_wrist_pd = "imitator_wrist_pd"  # the imitators plus a wrist pull to the retargeted root (a departure)
     retarget = "retarget"
     none = "none"
 
@@ -652,8 +652,8 @@ class ResidualStageConfig(TrainStageConfig):
     imitator_ckpt: ImitatorCheckpoints = field(default_factory=ImitatorCheckpoints)
     sequence: str | None = None  # name of the sequence in ``data`` to train on (default: the first with objects)
     warmup_epochs: int = 10  # linear learning-rate warm-up from 1e-6 (iterations)
-    # what the residual corrects: imitator (ManipTrans), imitator_wrist_pd (the imitators plus the retargeted
-    # action's wrist PD: a departure that stiffens the wrists under a held object's weight), retarget (the
+    # what the residual corrects: imitator (ManipTrans), imitator_wrist_pd (the imitators plus a pull of the wrists
+    # towards the retargeted root: a departure, no gain measured), retarget (the
     # Retarget+Residual baseline: the retargeted action, observed through env task residual_retarget) or none (the
     # RL-Only baseline: no imitator)
     base: ResidualBase = ResidualBase.imitator

@@ -55,9 +55,9 @@ class WristFeedbackBase(nn.Module):
 
     The feedback is the ``wrist_feedback`` observation group (``(B, H * 6)``: a proportional pull towards the
     retargeted root pose, :func:`maniptrans.envs.observations.wrist_feedback`); the imitators' joint commands are
-    kept. An imitator trained on the hand alone holds a box of 0.5-1.5 kg between two hands several cm below its
-    wrist targets (its wrist feedback is its own, and the box's weight is a load it never met); the added
-    feedback stiffens the wrists against that load.
+    kept. An imitator trained on the hand alone never met the load of a held object; the added pull stiffens the
+    wrists against it (a departure from the paper; on the transfer suite it gained nothing: README, "Measured
+    departures").
 
     Args:
         imitators: the frozen imitators (:class:`ImitatorBase`).

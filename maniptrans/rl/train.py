@@ -179,9 +179,9 @@ def build_residual_policy(
     """A residual actor on top of a base action, and a critic.
 
     Args:
-        env: the residual-task env (``residual_retarget`` for ``base="retarget"``).
+        env: the residual-task env, with the observation group its base reads (:data:`BASE_OBSERVATIONS`).
         net_cfg: network sizes.
-        imitator_paths: imitator checkpoint per side (``base="imitator"`` only).
+        imitator_paths: imitator checkpoint per side (the bases of :data:`IMITATOR_BASES` only).
         base: ``"imitator"`` (ManipTrans: frozen imitators, one per side), ``"imitator_wrist_pd"`` (the imitators
             plus the env's ``wrist_feedback`` observation: :class:`WristFeedbackBase`), ``"retarget"``
             (Retarget+Residual: the env's ``retarget_action`` observation) or ``"none"`` (RL-Only: the correction
