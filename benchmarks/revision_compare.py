@@ -105,6 +105,9 @@ def main() -> None:
     print(f"the benchmark's table: {' '.join(header)}")
     print(f"{'row':>24}{'number':>8}{'baseline':>14}{'this':>14}{'this/baseline':>15}")
     for key in results["this"][0]:
+        if any(key not in rows for rows in results["baseline"] + results["this"]):
+            print(f"{key:>24}  (not in every run of both trees: the baseline's script may print another table)")
+            continue
         for c in range(len(results["this"][0][key])):
             b = statistics.median(rows[key][c] for rows in results["baseline"])
             t = statistics.median(rows[key][c] for rows in results["this"])
