@@ -7,9 +7,9 @@ reported as a slide speed (cm/s): a firm grip should give 0. Then the bimanual I
 (``physics_throughput.py``'s) is stepped single-threaded under each setting, and its steps/s are printed next to
 the default's, measured side by side in one run.
 
-MuJoCo's contacts are soft: with pyramidal cones and ``impratio`` 1 (MuJoCo's defaults and the project's) a
+MuJoCo's contacts are soft: with pyramidal cones, ``impratio`` 1 and no noslip solver (MuJoCo's defaults) a
 grasped object creeps out of the grip at a speed that more squeeze does not reduce; MuJoCo recommends elliptic cones
-with a larger ``impratio`` for grasping, and ``noslip_iterations`` removes the slip.
+with a larger ``impratio`` for grasping, and ``noslip_iterations`` removes the slip (the project's default: 10).
 
 Usage: python benchmarks/contact_creep.py [--forces 5 20] [--settings "" "sim.cone=elliptic sim.impratio=10" ...]
 """
@@ -29,10 +29,10 @@ from maniptrans.embodiments import load_embodiment
 from maniptrans.sim.grip_probe import slide_speed
 
 DEFAULT_SETTINGS = (
-    "",
-    "sim.cone=elliptic sim.impratio=10",
-    "sim.noslip_iterations=10",
-    "sim.cone=elliptic sim.impratio=10 sim.noslip_iterations=10",
+    "",  # the project's default: the noslip solver, 10 iterations
+    "sim.noslip_iterations=0",  # MuJoCo's defaults
+    "sim.noslip_iterations=0 sim.cone=elliptic sim.impratio=10",
+    "sim.noslip_iterations=5",
 )
 
 
@@ -68,12 +68,12 @@ def main() -> None:
             rates[s].append(scene_steps_per_s(sim, args.steps))
     base = float(np.median(rates[args.settings[0]]))
     head = " | ".join(f"slide at {f:g} N (cm/s)" for f in args.forces)
-    print(f"| setting | {head} | scene steps/s | vs {args.settings[0] or 'default'} |")
+    print(f"| setting | {head} | scene steps/s | vs {args.settings[0] or 'the default'} |")
     print("|---|" + "---:|" * (len(args.forces) + 2))
     for s, sim in sims.items():
         speeds = " | ".join(f"{slide_speed(sim, f):.2f}" for f in args.forces)
         rate = float(np.median(rates[s]))
-        print(f"| {s or 'default'} | {speeds} | {rate:,.0f} | x{rate / base:.2f} |")
+        print(f"| {s or 'default (noslip 10)'} | {speeds} | {rate:,.0f} | x{rate / base:.2f} |")
 
 
 if __name__ == "__main__":
