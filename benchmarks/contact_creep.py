@@ -25,7 +25,7 @@ from omegaconf import OmegaConf
 from physics_throughput import scene_model
 
 from maniptrans.config import SimConfig
-from maniptrans.embodiments import load_embodiment
+from maniptrans.embodiments import Embodiment, load_embodiment
 from maniptrans.sim.grip_probe import slide_speed
 
 DEFAULT_SETTINGS = (
@@ -43,9 +43,9 @@ def sim_config(setting: str) -> SimConfig:
     return OmegaConf.to_object(cfg)
 
 
-def scene_steps_per_s(sim: SimConfig, nstep: int) -> float:
-    """Single-thread ``mj_step`` rate of the bimanual Inspire scene with a box under ``sim``."""
-    model, ctrl = scene_model(load_embodiment("inspire"), sim)
+def scene_steps_per_s(emb: Embodiment, sim: SimConfig, nstep: int) -> float:
+    """Single-thread ``mj_step`` rate of the bimanual scene of ``emb`` with a box under ``sim``."""
+    model, ctrl = scene_model(emb, sim)
     data = mujoco.MjData(model)
     data.ctrl[:] = ctrl
     mujoco.mj_step(model, data, nstep=20)
@@ -63,9 +63,10 @@ def main() -> None:
     args = ap.parse_args()
     sims = {s: sim_config(s) for s in args.settings}
     rates: dict[str, list[float]] = {s: [] for s in sims}
+    emb = load_embodiment("inspire")
     for _ in range(args.rounds):
         for s, sim in sims.items():
-            rates[s].append(scene_steps_per_s(sim, args.steps))
+            rates[s].append(scene_steps_per_s(emb, sim, args.steps))
     base = float(np.median(rates[args.settings[0]]))
     head = " | ".join(f"slide at {f:g} N (cm/s)" for f in args.forces)
     print(f"| setting | {head} | scene steps/s | vs {args.settings[0] or 'the default'} |")
