@@ -60,6 +60,9 @@ class EnvConfig:
     # of that sequence failed, over the whole clip once it completes (maniptrans.envs.start_frames; a departure from
     # the paper; null: uniform over the clip)
     start_frontier: int | None = None
+    # with a frontier, training starts also lie at most start_window frames before that failure frame (null: from
+    # the first frame): long clips spend their episodes where the policy fails, not on what it already passes
+    start_window: int | None = None
     init_noise_pos: float = 0.01  # m, imitator only
     init_noise_rot_deg: float = 10.0
     init_noise_joint: float = 0.05  # rad

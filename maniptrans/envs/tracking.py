@@ -205,7 +205,10 @@ class TrackingEnv(EnvBase):
         self._next_key = torch.zeros(N, dtype=torch.long)  # its (sequence, frame), as seq * stride + frame
         self._key_stride = int(self.bank.length.max()) + 2
         self.starts = StartFrames(
-            self.bank.length, self.cfg.start_fraction, self.cfg.start_frontier if self.cfg.training else None
+            self.bank.length,
+            self.cfg.start_fraction,
+            self.cfg.start_frontier if self.cfg.training else None,
+            self.cfg.start_window,
         )
 
     def _make_specs(self) -> None:

@@ -83,3 +83,22 @@ def test_the_evaluation_reports_where_it_failed_and_bounds_training_starts():
     _bound_starts(train_env, failures)
     _bound_starts(train_env, {"another clip": 5})  # an evaluation of other sequences: unknown here, uniform
     assert int(train_env.starts.failure_frame[0]) == -1
+
+
+def test_a_start_window_keeps_starts_just_before_the_failure():
+    """``stage.env.start_window``: starts lie in ``[failure - window, failure + frontier)``, from frame 0 where the
+    failure is nearer the start than the window, over the whole clip once the rollout completes."""
+    starts = StartFrames(torch.tensor([400, 400]), 0.98, frontier=40, window=60)
+    g = torch.Generator().manual_seed(0)
+    assert int(starts.sample(torch.zeros(2000, dtype=torch.long), g).min()) == 0  # no evaluation yet
+    starts.set_failures(torch.tensor([250, 30]))
+    t = starts.sample(torch.zeros(2000, dtype=torch.long), g)
+    assert 190 <= int(t.min()) <= 192 and 287 <= int(t.max()) < 290
+    t = starts.sample(torch.ones(2000, dtype=torch.long), g)
+    assert int(t.min()) == 0 and int(t.max()) < 70
+    starts.set_failures(torch.tensor([-1, 30]))
+    t = starts.sample(torch.zeros(2000, dtype=torch.long), g)
+    assert int(t.min()) < 5 and int(t.max()) > 350
+    assert StartFrames(torch.tensor([400]), 0.98, window=60).window is None  # no frontier: the paper's draw
+    with pytest.raises(ValueError, match="start_window"):
+        StartFrames(torch.tensor([400]), 0.98, frontier=40, window=0)
