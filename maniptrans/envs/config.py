@@ -63,6 +63,9 @@ class EnvConfig:
     # with a frontier, training starts also lie at most start_window frames before that failure frame (null: from
     # the first frame): long clips spend their episodes where the policy fails, not on what it already passes
     start_window: int | None = None
+    # control steps count as this many frames of the task's curriculum schedules (maniptrans.envs.curriculum; 1: the
+    # paper's horizons, in steps; 4: a quarter of them, a departure for small frame budgets)
+    curriculum_pace: float = 1.0
     init_noise_pos: float = 0.01  # m, imitator only
     init_noise_rot_deg: float = 10.0
     init_noise_joint: float = 0.05  # rad

@@ -6,6 +6,12 @@ A task lists them under ``curriculum:`` in ``conf/task/<task>.yaml``:
 - ``gravity`` and ``object_friction`` scale the physics early in residual training.
 
 A schedule's value at ``frames = inf`` is its final one, which evaluation uses throughout.
+
+``pace`` (``stage.env.curriculum_pace``) counts each control step as that many frames of every schedule: 4 runs
+the task's horizons in a quarter of the steps. The paper's horizons (3200 and 1920 steps) take 100 and 60 PPO
+iterations of 32 steps, at any env count; a 500k-frame budget at 128 envs has 122, so at pace 1 its training
+would end with the object threshold still at 2.35 cm (the evaluation's is 2 cm) and half of it ran under reduced
+gravity.
 """
 
 from __future__ import annotations
@@ -33,10 +39,14 @@ class Curriculum:
     Args:
         terms: ``{name: schedule}`` (the task's ``curriculum``), each ``frames -> value``.
         training: in evaluation every schedule sits at its final value.
+        pace: schedule frames per control step (1: the task's horizons as written).
     """
 
-    def __init__(self, terms: dict[str, Callable[[float], float]], training: bool):
-        self.terms, self.training = terms, training
+    def __init__(self, terms: dict[str, Callable[[float], float]], training: bool, pace: float = 1.0):
+        if not pace > 0:
+            raise ValueError(f"curriculum_pace must be a positive number, got {pace}")
+        self.terms, self.training, self.pace = terms, training, float(pace)
+        #: control steps counted so far (saved with checkpoints)
         self.frames = 0
         self._final = {k: float(fn(math.inf)) for k, fn in terms.items()}
         #: whether gravity or object friction follow a schedule (only in training); read every step
@@ -50,7 +60,7 @@ class Curriculum:
         """Term ``name`` now (its final value in evaluation; 1 for a term the task does not have)."""
         if name not in self.terms:
             return 1.0
-        return float(self.terms[name](self.frames)) if self.training else self._final[name]
+        return float(self.terms[name](self.frames * self.pace)) if self.training else self._final[name]
 
     def values(self) -> dict[str, float]:
         """Every term now, ``{name: value}`` (for logging)."""

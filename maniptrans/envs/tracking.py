@@ -119,7 +119,7 @@ class TrackingEnv(EnvBase):
             compile=cfg.compile,
             has_articulation=bool(self.num_articulated),
         )
-        self.curriculum = Curriculum(self.task.curriculum, cfg.training)
+        self.curriculum = Curriculum(self.task.curriculum, cfg.training, cfg.curriculum_pace)
         #: whether the virtual object controller may act (training, with objects); it stops once its scale is 0
         self._assisting = bool(cfg.training and self.task.object_assist is not None and self.num_objects)
         self._make_specs()

@@ -198,6 +198,20 @@ def test_curriculum_schedules():
     assert imitator.value("threshold_scale") == pytest.approx(0.7 + 0.3 / (2 * math.e)) and not imitator.ramps_physics
 
 
+def test_a_curriculum_pace_runs_every_schedule_in_fewer_steps():
+    """``stage.env.curriculum_pace`` 4: each control step counts 4 frames of every schedule; the steps counted (what
+    a checkpoint saves) stay control steps."""
+    c = Curriculum(TASK.curriculum, training=True, pace=4)
+    c.advance(240)
+    assert c.frames == 240
+    assert c.value("gravity") == pytest.approx(0.5) and c.value("object_friction") == pytest.approx(2.0)
+    c.advance(800 - 240)
+    assert c.value("threshold_scale") == pytest.approx(0.7 + 0.3 / (2 * math.e))
+    assert Curriculum(TASK.curriculum, training=False, pace=4).value("gravity") == 1.0
+    with pytest.raises(ValueError, match="curriculum_pace"):
+        Curriculum(TASK.curriculum, training=True, pace=0)
+
+
 def test_observation_deltas_and_sizes():
     s, ref = state(), reference()
     ref["root_pos"][:] = torch.tensor([0.1, 0.2, 0.3], dtype=torch.float64)
