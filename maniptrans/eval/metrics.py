@@ -19,11 +19,13 @@ changes nothing else about them. The object errors of an articulated object are 
 
 Success, our reading of the paper: the thresholds apply to these per-rollout means (as the paper's own criteria
 are stated on its metrics, which are means over a rollout), not to every frame. A rollout succeeds when it was not
-terminated early and each hand has ``E_j < 8 cm`` and ``E_ft < 6 cm`` (so a bimanual rollout fails when either
-hand fails) and each object has ``E_r < 30 deg`` and ``E_t < 3 cm``; hand-only rollouts use the hand criteria only.
-An articulated object must also have ``E_a < 15 deg`` (hinge) or ``E_a < 3 cm`` (slide). These two thresholds are
-our choice (the paper defines no articulation criterion): 15 deg is half the rotation threshold, as a lid's opening
-is a finer motion than the object's pose; 3 cm is the position threshold.
+terminated early (before the frame 4 before its last, where the official episodes end as successes:
+:func:`~maniptrans.eval.rollout.record_rollouts`) and each hand has ``E_j < 8 cm`` and ``E_ft < 6 cm`` (so a
+bimanual rollout fails when either hand fails) and each object has ``E_r < 30 deg`` and ``E_t < 3 cm``; hand-only
+rollouts use the hand criteria only. An articulated object must also have ``E_a < 15 deg`` (hinge) or
+``E_a < 3 cm`` (slide). These two thresholds are our choice (the paper defines no articulation criterion): 15 deg
+is half the rotation threshold, as a lid's opening is a finer motion than the object's pose; 3 cm is the position
+threshold.
 
 :func:`summarize` makes one row of the paper's Table 1: errors averaged over the successful rollouts only, success
 rates for single-hand and bimanual rollouts separately (NaN where there are none).

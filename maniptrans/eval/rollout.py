@@ -194,7 +194,10 @@ def record_rollouts(env, policy, method: str, max_frames: int | None = None, seq
     sequence ``i % S`` of its reference bank from frame 0. The policy acts in TorchRL's deterministic mode without
     gradients. Each env's record ends at its first ``done`` (that frame included; later steps of the batch do not
     change it): ``terminated`` is True when a termination fired before the last reference frame. A simulation that
-    diverged ends one frame earlier (its last state is not physical) and counts as terminated.
+    diverged ends one frame earlier (its last state is not physical) and counts as terminated. A rollout that fires
+    a termination only after frame ``T - 1 - env.cfg.success_margin`` (4) is not terminated and its record ends at
+    that frame: the official episodes end there as successes (REFERENCE.md section 6), so they never simulate the
+    frames after it.
 
     Body velocities in ``joint_state`` are backward finite differences of the body poses over the control step
     ``env.dt`` (frame 0 repeats frame 1); root, joint and object velocities are the simulator's. With articulated
@@ -279,6 +282,11 @@ def record_rollouts(env, policy, method: str, max_frames: int | None = None, seq
                 break
             td = step_mdp(td)
         last[last < 0] = len(frames) - 1  # cut by max_frames
+        success_frame = env.bank.length[seq_ids].numpy() - 1 - env.cfg.success_margin
+        late = terminated & (last > success_frame)  # failed only after reaching the episode's success frame
+        terminated[late], last[late] = False, success_frame[late]
+        for i in np.flatnonzero(late):
+            failure[i] = ""
     stacked = {k: np.stack([f[k] for f in frames]) for k in frames[0]}  # (T, N, ...)
     return [
         _rollout_of(env, i, stacked, int(last[i]) + 1, bool(terminated[i]), failure[i], method, info) for i in range(N)

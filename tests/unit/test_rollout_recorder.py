@@ -123,6 +123,37 @@ def test_an_env_stops_at_its_first_done(setup):
     assert not kept.terminated and kept.num_frames == T
 
 
+class PushLate(torch.nn.Module):
+    """Retarget-Only, except that every env throws its wrist up at full force from frame ``start`` on."""
+
+    def __init__(self, env, start: int):
+        super().__init__()
+        self.env, self.start, self.base = env, start, RetargetOnlyPolicy(env)
+
+    def forward(self, td):
+        td = self.base(td)
+        if int(self.env.t[0]) >= self.start:
+            a = td["action"].clone()
+            a[:, :3] = torch.tensor([0.0, 0.0, 1.0])
+            td["action"] = a
+        return td
+
+
+def test_a_termination_after_the_success_frame_is_not_a_failure(setup):
+    """The official episodes end as successes ``success_margin`` (4) frames before the last: a rollout whose only
+    termination comes later is not terminated, and its record ends at that frame. Earlier, it is a failure."""
+    env, _ = setup
+    success_frame = T - 1 - env.cfg.success_margin
+    probe = 22  # past the imitator task's 20 frames before terminations apply
+    _, _, done = env_errors(env, PushLate(env, probe), T - 1)
+    delay = int(np.flatnonzero(done[0])[0]) + 1 - probe  # frames from the push to the termination it causes
+    assert 0 < delay < 8
+    late = record_rollouts(env, PushLate(env, success_frame + 1 - delay + 1), "late")[0]
+    assert not late.terminated and late.failure == "" and late.num_frames == success_frame + 1
+    early = record_rollouts(env, PushLate(env, success_frame - delay - 2), "early")[0]
+    assert early.terminated and "hand" in early.failure and early.num_frames <= success_frame + 1
+
+
 def test_max_frames(setup):
     env, _ = setup
     rollouts = record_rollouts(env, RetargetOnlyPolicy(env), "retarget_only", max_frames=5)
