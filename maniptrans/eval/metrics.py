@@ -19,7 +19,7 @@ changes nothing else about them. The object errors of an articulated object are 
 
 Success, our reading of the paper: the thresholds apply to these per-rollout means (as the paper's own criteria
 are stated on its metrics, which are means over a rollout), not to every frame. A rollout succeeds when it was not
-terminated early (before the frame 4 before its last, where the official episodes end as successes:
+terminated early (before the frame 4 before its last, from which the official code counts an episode a success:
 :func:`~maniptrans.eval.rollout.record_rollouts`) and each hand has ``E_j < 8 cm`` and ``E_ft < 6 cm`` (so a
 bimanual rollout fails when either hand fails) and each object has ``E_r < 30 deg`` and ``E_t < 3 cm``; hand-only
 rollouts use the hand criteria only. An articulated object must also have ``E_a < 15 deg`` (hinge) or

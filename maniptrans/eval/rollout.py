@@ -196,8 +196,8 @@ def record_rollouts(env, policy, method: str, max_frames: int | None = None, seq
     change it): ``terminated`` is True when a termination fired before the last reference frame. A simulation that
     diverged ends one frame earlier (its last state is not physical) and counts as terminated. A rollout that fires
     a termination only after frame ``T - 1 - env.cfg.success_margin`` (4) is not terminated and its record ends at
-    that frame: the official episodes end there as successes (REFERENCE.md section 6), so they never simulate the
-    frames after it.
+    that frame: the official code counts an episode that reaches it without failing as a success (REFERENCE.md
+    section 6), and our training episodes' ``reached_end`` does the same.
 
     Body velocities in ``joint_state`` are backward finite differences of the body poses over the control step
     ``env.dt`` (frame 0 repeats frame 1); root, joint and object velocities are the simulator's. With articulated
