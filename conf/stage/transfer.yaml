@@ -26,3 +26,7 @@ env:
   # once it completes): starts after an unlearned lift fail at once (README, "Measured departures"); null: the
   # paper's uniform starts over the clip
   start_frontier: 40
+  # the curriculum's schedules (threshold scale, gravity, object friction) run 4x faster than the paper's, so that
+  # most of a 500k-frame budget trains at the evaluation's thresholds and full gravity (README, "Measured
+  # departures"); 1: the paper's horizons
+  curriculum_pace: 4
