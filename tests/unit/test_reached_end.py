@@ -25,9 +25,9 @@ def test_episodes_too_short_to_be_checked_do_not_reach_the_end():
     assert float(nxt["info", "tip_error"].mean()) > 0.03  # random actions do not track: nothing here succeeded
 
 
-def test_evaluation_counts_completed_rollouts_separately():
-    """``completed_rate`` (the stop-on-success test) needs the last frame without a termination; a rollout that
-    fails within ``success_margin`` frames of the end reached the end but did not complete (Table 1 fails it)."""
+def test_evaluation_counts_a_failure_after_the_success_frame_as_completed():
+    """A rollout that fails only within ``success_margin`` frames of the end has reached the frame from which the
+    official code counts an episode a success: it completed and Table 1 counts it; one that fails before it did not."""
     from maniptrans.eval.baselines import RetargetOnlyPolicy
     from maniptrans.rl.train import evaluate
 
@@ -41,15 +41,18 @@ def test_evaluation_counts_completed_rollouts_separately():
     env = make()
     ev = evaluate(lambda: env, RetargetOnlyPolicy(env))
     assert ev["completed_rate"] == 1.0 and ev["reached_end_rate"] == 1.0 and ev["success_rate"] == 1.0
-    # a policy that throws the hand away near the end: the hand termination fires in the last 3 frames
+
+    def throws_the_hand_from(frame: int, env, base):
+        def policy(td):
+            td = base(td)
+            if int(env.t[0]) >= frame:
+                td["action"] = torch.ones_like(td["action"])
+            return td
+
+        return policy
+
     env = make(success_margin=4)
-    base = RetargetOnlyPolicy(env)
-
-    def late_failure(td):
-        td = base(td)
-        if int(env.t[0]) >= 36:
-            td["action"] = torch.ones_like(td["action"])
-        return td
-
-    ev = evaluate(lambda: env, late_failure)
-    assert ev["reached_end_rate"] == 1.0 and ev["completed_rate"] == 0.0 and ev["success_rate"] == 0.0, ev
+    late = evaluate(lambda: env, throws_the_hand_from(36, env, RetargetOnlyPolicy(env)))  # fails in the last 3 frames
+    assert late["completed_rate"] == 1.0 and late["success_rate"] == 1.0, late
+    early = evaluate(lambda: env, throws_the_hand_from(26, env, RetargetOnlyPolicy(env)))
+    assert early["completed_rate"] == 0.0 and early["reached_end_rate"] == 0.0 and early["success_rate"] == 0.0, early
