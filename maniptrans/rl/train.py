@@ -260,8 +260,9 @@ def evaluate(env_factory, actor) -> dict[str, float]:
 
     Returns:
         ``success_rate``: Table 1's success (completed, and the paper's thresholds on E_r/E_t/E_j/E_ft);
-        ``completed_rate``: ran to the last reference frame without a termination; ``reached_end_rate``: reached the
-        frame ``success_margin`` before the last without a termination (the training episodes' ``reached_end``);
+        ``completed_rate``: not terminated (:func:`~maniptrans.eval.rollout.record_rollouts`: a termination after
+        the frame ``success_margin`` before the last does not count); ``reached_end_rate``: reached that frame
+        without a termination (the training episodes' ``reached_end``; now the same as ``completed_rate``);
         ``frames_survived``: mean recorded frames; ``E_j_cm``, ``E_ft_cm`` and with objects ``E_t_cm``,
         ``E_r_deg`` (with articulated objects ``E_a``, deg or cm): means over the rollouts of their per-rollout
         means; ``episodes``.
