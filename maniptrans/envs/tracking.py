@@ -383,6 +383,37 @@ class TrackingEnv(EnvBase):
         out.update({"done": false, "terminated": false.clone(), "truncated": false.clone()})
         return out
 
+    def maybe_reset(self, tensordict: TensorDictBase) -> TensorDictBase:
+        """Reset the envs that are done, after a step (TorchRL's collectors call it from ``step_and_maybe_reset``).
+
+        The same result as :meth:`EnvBase.maybe_reset`: in the rows of the envs reset, the entries a partial reset
+        gives (observations and :data:`RESET_INFO_KEYS`), zeros in the others (done flags, reward terms, the
+        action), the other rows untouched. EnvBase computes it with a masked merge of every entry through
+        ``_reset_proc_data`` (1.5 ms of 5 ms per step of the main job's 128 envs); this writes only the reset rows,
+        into copies of the entries (the input's tensors are shared with the step's ``next``, which the collector
+        keeps).
+
+        Args:
+            tensordict: ``(num_envs,)`` the root of the next step (:func:`~torchrl.envs.utils.step_mdp` of a step).
+
+        Returns:
+            ``tensordict``, its entries replaced by copies with the reset rows written.
+        """
+        done = tensordict.get("done", None)
+        if done is None or tensordict.batch_size != self.batch_size:
+            return super().maybe_reset(tensordict)
+        ids = (done.reshape(-1) | self.needs_reset).nonzero().flatten()
+        if len(ids) == 0:
+            return tensordict
+        new = self._reset_envs(ids)
+        rows = self._reset_output(self._observations(ids, new), ids, new)
+        for key in tensordict.keys(include_nested=True, leaves_only=True):
+            value = tensordict.get(key)
+            fresh = rows.get(key, None)
+            value = value.index_fill(0, ids, 0) if fresh is None else value.index_copy(0, ids, fresh.to(value.dtype))
+            tensordict.set(key, value)
+        return tensordict
+
     # ------------------------------------------------------------------ step
     def _apply_action(self, action: torch.Tensor) -> None:
         N, H, n = self.cfg.num_envs, len(self.sides), self.n_joints

@@ -120,3 +120,29 @@ def test_partial_reset_matches_a_full_recompute():
         assert (out["reward_terms", key][mask] == 0).all()
         assert torch.equal(out["reward_terms", key][~reset], before["reward_terms", key][~reset])
     assert not out["done"][mask].any()
+
+
+def test_maybe_reset_matches_torchrl_and_leaves_the_step_output_alone():
+    """Twin envs, one resetting through TorchRL's EnvBase.maybe_reset: the same roots after every step (keys,
+    values, the reset rows included), and each step's ``next`` as the step returned it."""
+    from torchrl.envs import EnvBase
+
+    ours, theirs = (make_env("inspire", ("right", "left"), "residual", num_envs=6) for _ in range(2))
+    root_a, root_b = ours.reset(), theirs.reset()
+    g = torch.Generator().manual_seed(0)
+    resets = 0
+    for _ in range(12):
+        action = torch.rand(6, ours.action_dim, generator=g) * 4 - 2  # large: some envs terminate
+        root_a["action"], root_b["action"] = action, action.clone()
+        step_a = ours.step(root_a)
+        next_a = step_a["next"].clone()
+        root_a = ours.maybe_reset(ours._step_mdp(step_a))
+        step_b = theirs.step(root_b)
+        root_b = EnvBase.maybe_reset(theirs, theirs._step_mdp(step_b))
+        resets += int(step_a["next", "done"].sum())
+        assert set(root_a.keys(True, True)) == set(root_b.keys(True, True))
+        for key in root_b.keys(True, True):
+            assert torch.equal(root_a[key], root_b[key]), key
+        for key in next_a.keys(True, True):
+            assert torch.equal(step_a["next", key], next_a[key]), key
+    assert resets > 0
