@@ -1,11 +1,11 @@
 """Environment throughput vs raw physics, side by side in one run (bimanual Inspire scene with an object).
 
-For each ``num_envs`` the env runs ``--frames`` frames with zero actions (no policy), resetting finished envs as a
-collector does. Then a fresh persistent ``mujoco.batch.Batch`` on the same scene replays exactly the physics calls
-of that run (``physics_replay.py``): the same start states, the same controls before every step, the same resets to
-the same states (``reset`` + ``forward`` of those simulations), the same per-simulation gravity and object friction
-as the curriculum sets them (``expand``), the same ``step`` stage. The replay must end in the env's final state bit
-for bit, or the script stops. Columns:
+For each ``num_envs`` the env runs ``--frames`` frames with zero actions (no policy), resetting finished envs as
+TorchRL's collectors do (``step_and_maybe_reset``). Then a fresh persistent ``mujoco.batch.Batch`` on the same scene
+replays exactly the physics calls of that run (``physics_replay.py``): the same start states, the same controls
+before every step, the same resets to the same states (``reset`` + ``forward`` of those simulations), the same
+per-simulation gravity and object friction as the curriculum sets them (``expand``), the same ``step`` stage. The
+replay must end in the env's final state bit for bit, or the script stops. Columns:
 
 - ``raw frames/s``: that replay, physics only: the ceiling for this workload;
 - ``raw fixed-ctrl``: the same batch stepped from the env's start states with constant controls and no resets
@@ -75,13 +75,8 @@ def run_env(env: TrackingEnv, frames: int) -> tuple[float, int, PhysicsRecorder]
         resets, t = 0, time.perf_counter()
         for _ in range(frames):
             td["action"] = zeros
-            out = env.step(td)["next"]
-            done = out["done"]
-            if done.any():
-                resets += int(done.sum())
-                td = env.reset(out.select("done").update({"_reset": done}))
-            else:
-                td = out
+            out, td = env.step_and_maybe_reset(td)  # as TorchRL's collectors step and reset
+            resets += int(out["next", "done"].sum())
         seconds = time.perf_counter() - t
     return seconds, resets, recorder
 
