@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import torch
-from tensordict.nn import TensorDictModule
+from tensordict.nn import TensorDictModule, TensorDictSequential
 from torch import nn
 from torchrl.modules import IndependentNormal, ProbabilisticActor
 
@@ -100,9 +100,11 @@ def obs_keys(groups: Sequence[str]) -> list[tuple[str, str]]:
     return [("observation", g) for g in groups]
 
 
-def build_actor(net: nn.Module, groups: Sequence[str], action_spec) -> ProbabilisticActor:
-    """A TorchRL Gaussian actor around ``net`` (``parts -> (loc, scale)``), storing ``loc``/``scale``/log-prob."""
-    module = TensorDictModule(net, in_keys=obs_keys(groups), out_keys=["loc", "scale"])
+#: where a residual actor stores its base action in the tensordicts it acts on (and so in the collected batches)
+BASE_ACTION_KEY = "base_action"
+
+
+def _gaussian_actor(module, action_spec) -> ProbabilisticActor:
     return ProbabilisticActor(
         module,
         in_keys=["loc", "scale"],
@@ -110,6 +112,36 @@ def build_actor(net: nn.Module, groups: Sequence[str], action_spec) -> Probabili
         distribution_class=IndependentNormal,
         return_log_prob=True,
         default_interaction_type="random",
+    )
+
+
+def build_actor(net: nn.Module, groups: Sequence[str], action_spec) -> ProbabilisticActor:
+    """A TorchRL Gaussian actor around ``net`` (``parts -> (loc, scale)``), storing ``loc``/``scale``/log-prob."""
+    return _gaussian_actor(TensorDictModule(net, in_keys=obs_keys(groups), out_keys=["loc", "scale"]), action_spec)
+
+
+def build_residual_actors(
+    base_net: nn.Module, correction_net: nn.Module, groups: Sequence[str], action_spec
+) -> tuple[ProbabilisticActor, ProbabilisticActor]:
+    """A residual policy as two TorchRL Gaussian actors that share one correction module.
+
+    Args:
+        base_net: ``parts -> (B, A)`` the base action (no gradient).
+        correction_net: ``(base action, parts) -> (loc, scale)``.
+        groups: the observation groups both read.
+        action_spec: the env's action spec.
+
+    Returns:
+        ``(actor, loss_actor)``: the actor acts (it writes the base action under :data:`BASE_ACTION_KEY`, then
+        ``loc``/``scale``/action/log-prob); the loss actor reads the stored base action of a collected batch and
+        recomputes only the correction.
+    """
+    base = TensorDictModule(base_net, in_keys=obs_keys(groups), out_keys=[BASE_ACTION_KEY])
+    correction = TensorDictModule(
+        correction_net, in_keys=[BASE_ACTION_KEY, *obs_keys(groups)], out_keys=["loc", "scale"]
+    )
+    return _gaussian_actor(TensorDictSequential(base, correction), action_spec), _gaussian_actor(
+        correction, action_spec
     )
 
 

@@ -110,6 +110,8 @@ class PPO:
         cfg: an ``AlgoConfig``.
         obs_keys: the observation keys, to update ``obs_norm``.
         params: the parameters to optimise (default: actor and critic, without frozen ones).
+        loss_actor: the actor the loss runs on collected batches (default: ``actor``); it shares ``actor``'s
+            trainable modules and may read entries ``actor`` stored in the batch (a residual's base action).
     """
 
     def __init__(
@@ -124,10 +126,14 @@ class PPO:
         cfg,
         obs_keys,
         params=None,
+        loss_actor=None,
     ):
         self.actor, self.critic, self.cfg = actor, critic, cfg
+        self.loss_actor = loss_actor if loss_actor is not None else actor
         self.obs_norm, self.value_norm, self.obs_keys = obs_norm, value_norm, list(obs_keys)
-        self.loss = loss_factory(actor_network=actor, critic_network=critic)
+        #: the loss actor's inputs: the observations, and what the acting actor stored for it
+        self.actor_keys = [*self.obs_keys, *(k for k in self.loss_actor.in_keys if k not in self.obs_keys)]
+        self.loss = loss_factory(actor_network=self.loss_actor, critic_network=critic)
         value_module = TensorDictModule(
             DenormalizedValue(critic_net, value_norm), in_keys=critic.in_keys, out_keys=["state_value"]
         )
@@ -137,7 +143,7 @@ class PPO:
         self.state = PPOState(lr=cfg.lr)
         self.skipped_steps = 0
         self.optim = torch.optim.Adam(self.params, lr=self._current_lr(), fused=bool(getattr(cfg, "fused_adam", False)))
-        self._dist = DistributionCapture(actor)
+        self._dist = DistributionCapture(self.loss_actor)
 
     def _current_lr(self) -> float:
         c = self.cfg
@@ -195,7 +201,7 @@ class PPO:
                 if captured.output is not None:  # the loss's own forward of the actor
                     loc, scale = captured.output
                 else:
-                    params = self.actor.get_dist_params(sub.select(*self.obs_keys).clone())
+                    params = self.loss_actor.get_dist_params(sub.select(*self.actor_keys).clone())
                     loc, scale = params.get("loc"), params.get("scale")
                 b = bounds_loss(loc)
                 total = losses["loss_objective"] + losses["loss_critic"] + c.bounds_loss_coeff * b
@@ -234,7 +240,7 @@ class PPO:
         ``pi_prox(a) / pi_behaviour(a)`` (at most ``max_weight``) for the change of sampling distribution.
         """
         tk = self.loss.tensor_keys
-        params = self.actor.get_dist_params(flat.select(*self.obs_keys).clone())
+        params = self.loss_actor.get_dist_params(flat.select(*self.actor_keys).clone())
         loc, scale = params.get("loc"), params.get("scale")
         logp = torch.distributions.Normal(loc, scale).log_prob(flat.get(tk.action)).sum(-1)
         old = flat.get(tk.sample_log_prob)
@@ -250,7 +256,7 @@ class PPO:
         keys (action, its log-prob, advantage, value target, value) and the collected ``loc``/``scale``. Indexing
         only these, rather than the whole batch with its ``next`` entries, is most of what a minibatch costs in
         TensorDict work."""
-        keys = {*self.obs_keys, *self.critic.in_keys, "loc", "scale"}
+        keys = {*self.actor_keys, *self.critic.in_keys, "loc", "scale"}
         tk = self.loss.tensor_keys
         keys |= {tk.action, tk.sample_log_prob, tk.advantage, tk.value_target, tk.value}
         return [k for k in keys if k in batch.keys(include_nested=True)]

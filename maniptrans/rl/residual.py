@@ -144,8 +144,39 @@ class ResidualPolicyNet(nn.Module):
             base = self.base(*groups)
             return torch.maximum(torch.minimum(base, self.high), self.low) if self.clamp_base else base
 
-    def forward(self, *groups: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        base = self.base_action(*groups)
+    def correct(self, base: torch.Tensor, *groups: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """``(loc, scale)`` ``(B, A)`` each: the correction of a given base action ``(B, A)`` (:meth:`base_action`
+        of the same groups)."""
         obs = torch.cat([self.concat(*groups), base], -1)
         res, scale = self.residual(obs)
         return base + self.scale * torch.tanh(res / self.scale), scale
+
+    def forward(self, *groups: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        return self.correct(self.base_action(*groups), *groups)
+
+
+class BaseActionNet(nn.Module):
+    """``groups -> (B, A)``: a residual policy's base action alone (no gradient)."""
+
+    def __init__(self, policy: ResidualPolicyNet):
+        super().__init__()
+        self.policy = policy
+
+    def forward(self, *groups: torch.Tensor) -> torch.Tensor:
+        return self.policy.base_action(*groups)
+
+
+class CorrectionNet(nn.Module):
+    """``(base action, groups) -> (loc, scale)``: a residual policy on a base action computed before.
+
+    The PPO loss reads the base action its batch collected instead of running the frozen imitators again on every
+    minibatch (5 ms per 1024-frame minibatch of one Inspire imitator on 2 CPU cores, a sixth of the step): the base
+    is a fixed function of the observation, so the result is the same.
+    """
+
+    def __init__(self, policy: ResidualPolicyNet):
+        super().__init__()
+        self.policy = policy
+
+    def forward(self, base: torch.Tensor, *groups: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        return self.policy.correct(base, *groups)

@@ -32,12 +32,15 @@ from maniptrans.rl.networks import (
     ValueNet,
     build_actor,
     build_critic,
+    build_residual_actors,
     obs_keys,
 )
 from maniptrans.rl.normalization import RunningNorm
 from maniptrans.rl.overlap import OverlappedCollector
 from maniptrans.rl.ppo import PPO, Timer, stop_early
 from maniptrans.rl.residual import (
+    BaseActionNet,
+    CorrectionNet,
     FrozenImitator,
     GroupBase,
     ImitatorBase,
@@ -63,6 +66,9 @@ class Policy:
     value_norm: RunningNorm
     groups: list[str]
     dims: dict[str, int]
+    # the actor PPO's loss runs on collected batches (None: ``actor``); a residual's reads the base action stored
+    # in the batch rather than running the frozen base again on every minibatch
+    loss_actor: Any = None
 
 
 def group_dims(env: TrackingEnv) -> dict[str, int]:
@@ -219,7 +225,11 @@ def build_residual_policy(
     spec = env.action_spec
     bounds = (spec.space.low[0], spec.space.high[0]) if clamp else None
     actor_net = ResidualPolicyNet(base_net, ObsConcat(obs_norm), residual, bounds=bounds)
-    return _with_critic(env, net_cfg, actor_net, obs_norm, width, groups, dims)
+    policy = _with_critic(env, net_cfg, actor_net, obs_norm, width, groups, dims)
+    policy.actor, policy.loss_actor = build_residual_actors(
+        BaseActionNet(actor_net), CorrectionNet(actor_net), groups, env.action_spec
+    )
+    return policy
 
 
 class TimedPolicy(nn.Module):
@@ -376,6 +386,7 @@ def train(run: TrainingRun) -> dict[str, Any]:
         adv_factory,
         algo_cfg,
         obs_keys(policy.groups),
+        loss_actor=policy.loss_actor,
     )
     if stage_cfg.resume and (found := readable_checkpoint(ckpt_dir)) is not None:
         latest, ck = found

@@ -94,7 +94,7 @@ def test_a_lagged_batch_is_clipped_around_the_current_policy_and_reweighted():
         actor(td)  # the behaviour policy collects
     td.set("advantage", torch.ones(64, 1))
     tk = loss.tensor_keys
-    learner = SimpleNamespace(loss=loss, actor=actor, obs_keys=["obs"])
+    learner = SimpleNamespace(loss=loss, actor=actor, loss_actor=actor, obs_keys=["obs"], actor_keys=["obs"])
     same = td.clone()
     PPO._decouple(learner, same)  # no lag: nothing changes
     assert torch.allclose(same[tk.sample_log_prob], td[tk.sample_log_prob], atol=1e-5)

@@ -118,3 +118,20 @@ def test_a_base_observation_group_the_task_already_gives_is_kept():
     assert task["rewards"]["power"] is None
     added = with_base_observations("residual", "residual_wrist_pd")["observations"]["wrist_feedback"]
     assert added["gains"] == [30.0, 0.0, 0.0, 0.0]
+
+
+def test_the_loss_actor_reads_the_collected_base_action_and_matches_the_actor():
+    """The acting actor stores its base action; the loss actor's distribution from it equals the actor's own, with
+    gradients reaching the correction network; a changed stored base changes it (it is read, not recomputed)."""
+    env = _env("residual_retarget")
+    policy = build_residual_policy(env, NET, base="retarget")
+    with torch.no_grad():
+        policy.actor_net.residual.head.weight.normal_()  # a correction that is not near zero
+        td = policy.actor(env.reset())
+    assert torch.allclose(td["base_action"], td["observation", "retarget_action"])
+    params = policy.loss_actor.get_dist_params(td.exclude("loc", "scale", "action"))
+    assert torch.allclose(params["loc"], td["loc"], atol=1e-6) and torch.allclose(params["scale"], td["scale"])
+    params["loc"].sum().backward()
+    assert policy.actor_net.residual.head.weight.grad.abs().sum() > 0
+    moved = td.exclude("loc", "scale", "action").set("base_action", td["base_action"] + 0.5)
+    assert not torch.allclose(policy.loss_actor.get_dist_params(moved)["loc"], td["loc"], atol=1e-3)
