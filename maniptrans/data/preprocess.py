@@ -357,8 +357,37 @@ def tip_object_distances(seq: Sequence, meshes: dict[str, object]) -> Sequence:
     return seq
 
 
+def held_weight(height: torch.Tensor, fps: float, lift: float = 0.005, lead: float = 0.25, lag: float = 0.1):
+    """``(T,)`` in [0, 1]: 1 while an object is off its support, ramping up over ``lead`` s before each lift-off
+    and down over ``lag`` s after each touchdown, 0 otherwise.
+
+    Args:
+        height: ``(T,)`` the object's height (m); its lowest value is taken as resting.
+        fps: frames per second.
+        lift: m above the lowest height that count as off the support.
+        lead: s of the ramp before a lift-off (the grip forms before the object leaves the table).
+        lag: s of the ramp after a touchdown.
+    """
+    held = (height - height.min()) > lift
+    T = len(held)
+    if not bool(held.any()):
+        return torch.zeros(T)
+    t = torch.arange(T, dtype=torch.float64)
+    frames = t[held]
+    nxt = frames[torch.searchsorted(frames, t).clamp(max=len(frames) - 1)]  # the next held frame (or the last)
+    prev = frames[(torch.searchsorted(frames, t, right=True) - 1).clamp(min=0)]  # the last held frame (or the first)
+    before = torch.where(nxt >= t, 1 - (nxt - t) / max(lead * fps, 1e-9), torch.zeros(()))
+    after = torch.where(prev <= t, 1 - (t - prev) / max(lag * fps, 1e-9), torch.zeros(()))
+    return torch.maximum(before, after).clamp(0, 1).float()
+
+
 def press_tips(
-    seq: Sequence, meshes: dict[str, object], depth: float, reach: float = 0.02, full: float = 0.012
+    seq: Sequence,
+    meshes: dict[str, object],
+    depth: float,
+    reach: float = 0.02,
+    full: float = 0.012,
+    while_held: bool = False,
 ) -> Sequence:
     """Move fingertip keypoints near an object onto it, ``depth`` (m) inside its surface; velocities follow.
 
@@ -370,12 +399,17 @@ def press_tips(
     human's: they time the contact reward and the contact termination (when the human touches), which pressing
     the targets must not move earlier.
 
+    With ``while_held``, ``w`` is also scaled by that object's :func:`held_weight`: the tips press only while the
+    object is off the table (from a quarter second before the lift), and let go of it once it is put down, where
+    a squeeze that outlasts the human's carries the object away as the hand withdraws.
+
     Args:
         seq: the sequence; its ``tip_object_dist`` must be filled (:func:`tip_object_distances`).
         meshes: ``{object name: trimesh.Trimesh}`` in each object's frame.
         depth: m inside the surface; ``<= 0`` returns ``seq`` unchanged.
         reach: m: tips farther than this are left alone.
         full: m: tips this close or closer are fully pressed (``< reach``).
+        while_held: press only around the frames where the nearest object is lifted.
     """
     import trimesh
 
@@ -383,6 +417,8 @@ def press_tips(
         return seq
     if not 0 <= full < reach:
         raise ValueError(f"press_full must be in [0, press_range): got {full} and {reach}")
+    ones = torch.ones(seq.num_frames)
+    held = {n: held_weight(seq.objects[n].pos[:, 2], seq.fps) if while_held else ones for n in seq.object_names}
     hands = {}
     for side in seq.sides:
         h = seq.hands[side]
@@ -391,6 +427,7 @@ def press_tips(
         w = ((reach - h.tip_object_dist) / (reach - full)).clamp(0, 1)  # (T, 5); inf distance -> 0
         best = torch.full(tips.shape[:2], math.inf)
         target = tips.clone()
+        scale = torch.ones(tips.shape[:2])  # (T, 5) the nearest object's held weight
         for name in seq.object_names:
             o = seq.objects[name]
             mesh = meshes[name] if meshes[name].is_watertight else meshes[name].convex_hull  # as signed_distance
@@ -404,7 +441,8 @@ def press_tips(
             nearer = dist < best
             best = torch.where(nearer, dist, best)
             target = torch.where(nearer[..., None], goal, target)
-        joints[:, TIPS] = tips + w[..., None] * (target - tips)
+            scale = torch.where(nearer, held[name][:, None].expand_as(scale), scale)
+        joints[:, TIPS] = tips + (w * scale)[..., None] * (target - tips)
         new = make_hand(joints, h.wrist_quat, seq.fps, side, wrist_pos=h.wrist_pos)
         new.tip_object_dist = h.tip_object_dist
         hands[side] = new
@@ -488,7 +526,7 @@ def preprocess(seqs: list[Sequence], cfg, meshes_for=None) -> list[Sequence]:
             if (cfg.tip_distances or cfg.press_depth > 0 or cfg.squeeze_depth > 0) and v.object_names:
                 meshes = meshes_for(v)
                 v = tip_object_distances(v, meshes)
-                v = press_tips(v, meshes, cfg.press_depth, cfg.press_range, cfg.press_full)
+                v = press_tips(v, meshes, cfg.press_depth, cfg.press_range, cfg.press_full, cfg.press_while_held)
                 v = squeeze_hands(v, cfg.squeeze_depth, cfg.press_range, cfg.press_full)
             out.append(v)
     return out

@@ -231,6 +231,45 @@ def test_press_tips_moves_near_tips_into_the_surface_and_leaves_far_ones():
     assert press_tips(seq, meshes, depth=0.0) is seq
 
 
+def test_held_weight_ramps_up_before_a_lift_and_down_after_the_object_is_put_down():
+    """At 10 fps: the object off the table (1 cm up) in frames 5-7; lead 0.3 s (3 frames), lag 0.2 s (2 frames)."""
+    from maniptrans.data.preprocess import held_weight
+
+    height = torch.zeros(12)
+    height[5:8] = 0.01
+    w = held_weight(height + 0.2, fps=10.0, lift=0.005, lead=0.3, lag=0.2)  # only the height above the lowest counts
+    expected = torch.tensor([0, 0, 0, 1 / 3, 2 / 3, 1, 1, 1, 0.5, 0, 0, 0])
+    assert torch.allclose(w, expected, atol=1e-6), w
+    assert (held_weight(torch.zeros(5), fps=10.0) == 0).all()  # never lifted: never pressed
+
+
+def test_press_tips_while_held_presses_only_around_the_lift():
+    """A tip 8 mm off a box that is on the table in the first half and lifted 2 cm in the second: pressed in the
+    lifted frames (and the lead ramp before them), left as captured in the early frames."""
+    from maniptrans.config import TIPS
+    from maniptrans.data.objects import object_mesh
+    from maniptrans.data.preprocess import press_tips, tip_object_distances
+
+    T, fps = 40, 60.0
+    pos = torch.zeros(T, 3)
+    pos[20:, 2] = 0.02
+    joints = torch.zeros(T, 21, 3)
+    joints[:, :, 1] = 0.2
+    joints[:, TIPS[0]] = torch.tensor([0.03 + 0.008, 0.0, 0.0]) + pos
+    hand = make_hand(joints, torch.tensor([[1.0, 0, 0, 0]]).expand(T, 4), fps, "right")
+    box = make_object(pos, torch.tensor([[1.0, 0, 0, 0]]).expand(T, 4), fps, mesh_path="primitive:box:0.06,0.06,0.06")
+    seq = make_sequence({"right": hand}, {"box": box}, name="held", fps=fps)
+    meshes = {"box": object_mesh(box.mesh_path)}
+    seq = tip_object_distances(seq, meshes)
+    always = tip_object_distances(press_tips(seq, meshes, depth=0.003), meshes).hands["right"].tip_object_dist[:, 0]
+    held = press_tips(seq, meshes, depth=0.003, while_held=True)
+    d = tip_object_distances(held, meshes).hands["right"].tip_object_dist[:, 0]
+    assert torch.allclose(always, torch.full((T,), -0.003), atol=1e-5)
+    assert torch.allclose(d[:5], torch.full((5,), 0.008), atol=1e-5)  # more than 0.25 s before the lift
+    assert torch.allclose(d[20:], torch.full((T - 20,), -0.003), atol=1e-5)  # lifted
+    assert 0.0 < d[15] - -0.003 < 0.011 - 0.002  # on the ramp
+
+
 def test_squeeze_hands_shifts_a_touching_hand_rigidly_towards_the_object():
     """A box at the origin; the hand's nearest tip 8 mm off its +x face in the first two frames (fully in range),
     16 mm off in the third (half way) and 5 cm off in the last (out of range): a 1 cm squeeze."""
