@@ -388,9 +388,10 @@ class PreprocessConfig:
     press_depth: float = 0.0
     press_range: float = 0.02
     press_full: float = 0.012
-    # press only while the nearest object is off the table (from 0.25 s before its lift to 0.1 s after it is put
-    # down; preprocess.held_weight), so that the hand lets go of an object once it is placed
+    # press only while the nearest object is off the table (from press_lead s before its lift to 0.1 s after it is
+    # put down; preprocess.held_weight), so that the hand lets go of an object once it is placed
     press_while_held: bool = False
+    press_lead: float = 0.25
     # shift each hand in contact (same range and ramp) this far (m) towards the object's centre, rigidly, so that
     # the wrist controller squeezes (preprocess.squeeze_hands; a departure from the paper, off by default)
     squeeze_depth: float = 0.0

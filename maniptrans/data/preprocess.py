@@ -388,6 +388,7 @@ def press_tips(
     reach: float = 0.02,
     full: float = 0.012,
     while_held: bool = False,
+    held_lead: float = 0.25,
 ) -> Sequence:
     """Move fingertip keypoints near an object onto it, ``depth`` (m) inside its surface; velocities follow.
 
@@ -400,7 +401,7 @@ def press_tips(
     the targets must not move earlier.
 
     With ``while_held``, ``w`` is also scaled by that object's :func:`held_weight`: the tips press only while the
-    object is off the table (from a quarter second before the lift), and let go of it once it is put down, where
+    object is off the table (from ``held_lead`` s before the lift), and let go of it once it is put down, where
     a squeeze that outlasts the human's carries the object away as the hand withdraws.
 
     Args:
@@ -410,6 +411,7 @@ def press_tips(
         reach: m: tips farther than this are left alone.
         full: m: tips this close or closer are fully pressed (``< reach``).
         while_held: press only around the frames where the nearest object is lifted.
+        held_lead: s before each lift over which the press ramps up (``while_held``).
     """
     import trimesh
 
@@ -418,7 +420,10 @@ def press_tips(
     if not 0 <= full < reach:
         raise ValueError(f"press_full must be in [0, press_range): got {full} and {reach}")
     ones = torch.ones(seq.num_frames)
-    held = {n: held_weight(seq.objects[n].pos[:, 2], seq.fps) if while_held else ones for n in seq.object_names}
+    held = {
+        n: held_weight(seq.objects[n].pos[:, 2], seq.fps, lead=held_lead) if while_held else ones
+        for n in seq.object_names
+    }
     hands = {}
     for side in seq.sides:
         h = seq.hands[side]
@@ -526,7 +531,9 @@ def preprocess(seqs: list[Sequence], cfg, meshes_for=None) -> list[Sequence]:
             if (cfg.tip_distances or cfg.press_depth > 0 or cfg.squeeze_depth > 0) and v.object_names:
                 meshes = meshes_for(v)
                 v = tip_object_distances(v, meshes)
-                v = press_tips(v, meshes, cfg.press_depth, cfg.press_range, cfg.press_full, cfg.press_while_held)
+                v = press_tips(
+                    v, meshes, cfg.press_depth, cfg.press_range, cfg.press_full, cfg.press_while_held, cfg.press_lead
+                )
                 v = squeeze_hands(v, cfg.squeeze_depth, cfg.press_range, cfg.press_full)
             out.append(v)
     return out
