@@ -293,7 +293,8 @@ class FrictionConfig:
     object: float = 2.0
     table: float = 1.05
     # torsional friction (m) of hand geoms, used with ``sim.condim`` >= 4: about mu times the radius of a contact patch
-    hand_torsional: float = 0.005
+    # (0.05: the hand friction 3 times a 1.7 cm pad)
+    hand_torsional: float = 0.05
 
 
 @dataclass
@@ -335,8 +336,10 @@ class SimConfig:
     # until the hand termination fires; with 10 the transfer suite's bimanual SR goes 12% -> 50% (README, "Contacts")
     noslip_iterations: int = 10
     # hand contact dimensionality: 3 (sliding friction), 4 (+ torsional: a box held between two palms touches each
-    # at about one point, and without torsional friction it pivots about the line joining them), 6 (+ rolling)
-    condim: int = 3
+    # at about one point, and without torsional friction it pivots about the line joining them; a ball held by a few
+    # fingertips spins out of them), 6 (+ rolling). 4 by default: with it, and the tracks' pressed fingertips, the
+    # transfer suite's single_sphere_6s succeeds (README, "Contacts")
+    condim: int = 4
     # contact softness of hand-object and object-table contacts: solref (time constant s, damping ratio) and
     # solimp (dmin, dmax, width m, midpoint, power); null keeps MuJoCo's defaults ([0.02, 1], [0.9, 0.95, 0.001, ...])
     contact_solref: list[float] | None = None
