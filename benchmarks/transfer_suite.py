@@ -183,6 +183,7 @@ def table(out: Path, names: list[str], suite: str = "capture", seeds: tuple[int,
     episodes: dict[str, list[dict]] = {m: [] for m in ROW_ORDER}
     walls: dict[str, list[float]] = {m: [] for m in ROW_ORDER}
     to_success: dict[str, list[int]] = {m: [] for m in ROW_ORDER}
+    floors: dict[str, dict] = {}  # per sequence, the kinematic retargeting's errors (the same for every method)
     for name in names:
         for method in METHODS:
             for seed in seeds:
@@ -190,6 +191,8 @@ def table(out: Path, names: list[str], suite: str = "capture", seeds: tuple[int,
                 if not f.is_file():
                     continue
                 r = json.loads(f.read_text())
+                if "retarget_floor" in r:
+                    floors.setdefault(name, r["retarget_floor"])
                 for ep in r["report"].get("episodes", []):
                     key = ep["method"] if ep["method"] == "retarget_only" else method
                     if key == "retarget_only" and (method != "maniptrans" or seed != seeds[0]):
@@ -234,6 +237,12 @@ def table(out: Path, names: list[str], suite: str = "capture", seeds: tuple[int,
         )
     lines.append("")
     lines.append("Errors over successful rollouts (paper criteria); Retarget-Only's wall time is in every transfer's.")
+    if floors:
+        e_j, e_ft = (_mean([f[k] for f in floors.values()]) for k in ("E_j_cm", "E_ft_cm"))
+        lines.append(
+            f"Kinematic retargeting, no physics (over all frames of {len(floors)} sequences): E_j {e_j:.2f} cm, "
+            f"E_ft {e_ft:.2f} cm, the floor under any simulated hand's."
+        )
     return "\n".join(lines)
 
 

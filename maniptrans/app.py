@@ -238,6 +238,7 @@ def _train_residual(cfg: DictConfig, run_dir: Path, seq=None, emb=None) -> Train
     from maniptrans.envs.config import evaluation_env_config
     from maniptrans.envs.reference import retargeted_inits
     from maniptrans.envs.tracking import TrackingEnv
+    from maniptrans.retarget import kinematic_floor, retarget_sequence
     from maniptrans.rl.train import (
         BASE_OBSERVATIONS,
         IMITATOR_BASES,
@@ -250,6 +251,7 @@ def _train_residual(cfg: DictConfig, run_dir: Path, seq=None, emb=None) -> Train
     emb = emb or load_embodiment_from_cfg(cfg)
     seq = seq if seq is not None else select_sequence(cfg, load_data(cfg.data))
     inits = retargeted_inits(emb, [seq], seq.sides)
+    floor = kinematic_floor(retarget_sequence(seq, emb, sides=seq.sides))  # the inits' solve, from the disk cache
     base = cfg.stage.base
     env_cfg = cfg.stage.env
     if base in BASE_OBSERVATIONS:  # the base reads an observation group (the retargeted action, the wrist PD)
@@ -282,9 +284,12 @@ def _train_residual(cfg: DictConfig, run_dir: Path, seq=None, emb=None) -> Train
     result = train(
         TrainingRun(env, policy, algo, cfg.collector, cfg.logger, cfg.stage, run_dir, meta, resolved, make_env)
     )
+    result["retarget_floor"] = floor
     print(
         f"residual ({emb.name}, {seq.name}): {result['frames']} frames in {result['wall_s']} s, "
-        f"eval reached-end rate {result['eval']['reached_end_rate']:.2f}; checkpoint {result['checkpoint']}"
+        f"eval reached-end rate {result['eval']['reached_end_rate']:.2f}; checkpoint {result['checkpoint']}\n"
+        f"kinematic retargeting, no physics (the floor of the errors): E_j {floor['E_j_cm']:.2f} cm, "
+        f"E_ft {floor['E_ft_cm']:.2f} cm"
     )
     m = env.scene.model
     objects = [

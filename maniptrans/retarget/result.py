@@ -121,3 +121,28 @@ class RetargetResult:
                 )
         except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile) as e:  # 0-byte, truncated, damaged
             raise ValueError(f"{path}: not a readable retarget result ({type(e).__name__}: {e})") from None
+
+
+def kinematic_floor(results: dict[str, RetargetResult]) -> dict[str, object]:
+    """The errors the retargeting itself leaves, with no physics: a floor for the simulated E_j and E_ft.
+
+    The robot hand's kinematics (finger lengths, joint limits, a thumb that cannot oppose as the human's does)
+    keep even the best joint-space fit off the human keypoints; a tracking policy adds its dynamic error on top.
+
+    Args:
+        results: per side, that hand's retargeting of one sequence.
+
+    Returns:
+        ``E_j_cm`` and ``E_ft_cm`` (cm): means over frames and the keypoints (fingertips) of every hand (REFERENCE.md
+        section 9: M = 5 per hand, 10 bimanual), over all frames of the sequence; ``E_ft_cm_per_finger``: per
+        fingertip, thumb..pinky, averaged over the hands.
+    """
+    if not results:
+        raise ValueError("kinematic_floor needs at least one hand's retargeting result")
+    keypoints = torch.cat([r.keypoint_error for r in results.values()], dim=1)  # (T, 21 H)
+    tips = torch.stack([r.fingertip_error for r in results.values()])  # (H, T, 5)
+    return {
+        "E_j_cm": 100 * float(keypoints.nanmean()),
+        "E_ft_cm": 100 * float(tips.nanmean()),
+        "E_ft_cm_per_finger": [round(100 * float(x), 3) for x in tips.nanmean(dim=(0, 1))],
+    }

@@ -26,6 +26,9 @@ def test_main_job_transfers_the_bundled_sample_and_writes_every_output(tmp_path)
     assert "| maniptrans |" in proc.stdout and "| retarget_only |" in proc.stdout
     result = json.loads((run_dir / "result.json").read_text())
     assert result["frames"] >= 2048 and "first_success" in result
+    floor = result["retarget_floor"]  # what the retargeting leaves with no physics, printed with the training
+    assert 0 < floor["E_ft_cm"] < 5 and 0 < floor["E_j_cm"] < 5 and len(floor["E_ft_cm_per_finger"]) == 5
+    assert f"E_ft {floor['E_ft_cm']:.2f} cm" in proc.stdout
     files = result["report"]["files"]
     for name in ("table", "table_csv", "dataset", "tracking_errors", "training_curves"):
         assert Path(files[name]).is_relative_to(run_dir) and Path(files[name]).exists(), name

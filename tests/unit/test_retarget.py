@@ -20,6 +20,7 @@ from maniptrans.retarget import (
     RetargetSettings,
     cache_key,
     keypoint_weights,
+    kinematic_floor,
     retarget_keypoints,
     retarget_sequence,
 )
@@ -229,3 +230,26 @@ def test_retargeting_many_sequences_shows_progress(tmp_path, monkeypatch, capsys
     inits = retargeted_inits(load_embodiment("inspire"), seqs, ["right"], settings)
     err = capsys.readouterr().err
     assert len(inits) == 3 and "retarget (inspire)" in err and "3/3" in err and "seq" in err
+
+
+def _result(keypoint: float, tips: list[float], frames: int = 4) -> RetargetResult:
+    kp = torch.full((frames, 21), keypoint)
+    kp[:, 20] = float("nan")  # a keypoint with no robot body
+    return RetargetResult(
+        root_pos=torch.zeros(frames, 3),
+        root_quat=torch.tensor([[1.0, 0, 0, 0]]).expand(frames, 4).clone(),
+        q=torch.zeros(frames, 2),
+        keypoint_error=kp,
+        fingertip_error=torch.tensor(tips).expand(frames, 5).clone(),
+    )
+
+
+def test_kinematic_floor_averages_every_hand_in_cm():
+    right = _result(0.01, [0.0, 0.01, 0.01, 0.01, 0.02])
+    left = _result(0.02, [0.0, 0.01, 0.01, 0.01, 0.04])
+    floor = kinematic_floor({"right": right, "left": left})
+    assert floor["E_j_cm"] == pytest.approx(1.5) and floor["E_ft_cm"] == pytest.approx(1.2)
+    assert floor["E_ft_cm_per_finger"] == pytest.approx([0.0, 1.0, 1.0, 1.0, 3.0])
+    assert kinematic_floor({"right": right})["E_ft_cm"] == pytest.approx(1.0)
+    with pytest.raises(ValueError, match="at least one hand"):
+        kinematic_floor({})

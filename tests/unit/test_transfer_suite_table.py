@@ -30,10 +30,14 @@ def _episode(method: str, success: bool, bimanual: bool, frame: int | None = Non
     }
 
 
-def _write(run_dir: Path, method: str, success: bool, bimanual: bool, frames: int = 300_000) -> None:
+def _write(
+    run_dir: Path, method: str, success: bool, bimanual: bool, frames: int = 300_000, floor: float | None = None
+) -> None:
     run_dir.mkdir(parents=True)
     episodes = [_episode(method, success, bimanual, 40), _episode("retarget_only", False, bimanual, 9)]
     result = {"report": {"episodes": episodes}, "suite_wall_s": 100.0}
+    if floor is not None:
+        result["retarget_floor"] = {"E_j_cm": 2 * floor, "E_ft_cm": floor}
     if success:
         result["first_success"] = {"frames": frames}
     (run_dir / "result.json").write_text(json.dumps(result))
@@ -67,3 +71,15 @@ def test_the_success_rate_counts_every_seed_and_retarget_only_once(suite, tmp_pa
     single = suite.table(tmp_path, names).splitlines()
     row = next(line for line in single if line.startswith("| maniptrans"))
     assert row.split("|")[2:4] == [" 100 ", " 0 "]
+
+
+def test_the_kinematic_floor_is_averaged_once_per_sequence(suite, tmp_path):
+    names = ["single_a", "bimanual_b", "single_c"]
+    _write(suite.run_dir_of(tmp_path, "single_a", "maniptrans", 0), "maniptrans", True, False, floor=1.0)
+    _write(suite.run_dir_of(tmp_path, "single_a", "rl_only", 0), "rl_only", False, False, floor=1.0)
+    _write(suite.run_dir_of(tmp_path, "bimanual_b", "maniptrans", 0), "maniptrans", False, True, floor=2.0)
+    _write(suite.run_dir_of(tmp_path, "single_c", "maniptrans", 0), "maniptrans", False, False)  # an older result
+    line = next(x for x in suite.table(tmp_path, names).splitlines() if x.startswith("Kinematic retargeting"))
+    assert "2 sequences" in line and "E_j 3.00 cm" in line and "E_ft 1.50 cm" in line
+    _write(suite.run_dir_of(tmp_path, "none", "maniptrans", 0), "maniptrans", True, False)
+    assert "Kinematic" not in suite.table(tmp_path, ["none"])
