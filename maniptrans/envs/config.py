@@ -63,9 +63,6 @@ class EnvConfig:
     # with a frontier, training starts also lie at most start_window frames before that failure frame (null: from
     # the first frame): long clips spend their episodes where the policy fails, not on what it already passes
     start_window: int | None = None
-    # with a frontier, this share of the training starts is drawn uniformly over the clip all the same: the last
-    # phase of a clip (the release, the withdrawal) is trained from the start, not only once the evaluations reach it
-    start_uniform: float = 0.0
     # control steps count as this many frames of the task's curriculum schedules (maniptrans.envs.curriculum; 1: the
     # paper's horizons, in steps; 4: a quarter of them, a departure for small frame budgets)
     curriculum_pace: float = 1.0

@@ -14,12 +14,6 @@ On a long clip, a frontier alone still spends most episodes on the part the poli
 failure at frame 250, starts over ``[0, 290)`` put six in seven episodes before it. ``window`` (frames; null: from
 the first frame) also bounds the starts from below, to ``[failure - window, failure + frontier)``. If the policy
 forgets an earlier part, the next evaluation fails there, and the window follows it back.
-
-Front to back, the last phase of a clip trains last. On the suite's single-hand clips, ManipTrans's kept policies
-(seed 1) passed the lift and the carry late in the budget and then failed in the final frames, still gripping the
-object as the human let go and withdrew (``single_cyl_4s`` at frame 212 of 227, ``single_sphere_6s`` at 315 of 347).
-``uniform`` (a share of the starts) keeps drawing starts over the whole clip all the same: episodes that start
-after an unlearned lift end within a few frames (cheap), those that start at the release train it.
 """
 
 from __future__ import annotations
@@ -36,7 +30,6 @@ class StartFrames:
         frontier: frames past a sequence's latest evaluation failure within which its starts lie; None: uniform
             over the clip (the paper).
         window: with a frontier, frames before the failure from which its starts lie; None: from frame 0.
-        uniform: with a frontier, the share of starts drawn uniformly over the clip (the paper's draw) regardless.
     """
 
     def __init__(
@@ -45,16 +38,12 @@ class StartFrames:
         start_fraction: float = 0.98,
         frontier: int | None = None,
         window: int | None = None,
-        uniform: float = 0.0,
     ):
         if frontier is not None and frontier < 1:
             raise ValueError(f"start_frontier must be a positive number of frames or null, got {frontier}")
         if window is not None and window < 1:
             raise ValueError(f"start_window must be a positive number of frames or null, got {window}")
-        if not 0.0 <= uniform <= 1.0:
-            raise ValueError(f"start_uniform must be a share in [0, 1], got {uniform}")
         self.lengths = lengths.long()
-        self.uniform = float(uniform) if frontier is not None else 0.0
         self.start_fraction = float(start_fraction)
         self.frontier = frontier
         self.window = window if frontier is not None else None
@@ -101,8 +90,4 @@ class StartFrames:
         if not self.bounded:  # the paper's draw, bit for bit
             return (u * self.start_fraction * (self.lengths[seq] - 1)).long()
         first, span = self.first(seq), self.span(seq)
-        bounded = (first + u * (span - first).clamp(min=0)).long()
-        if self.uniform <= 0.0:
-            return bounded
-        anywhere = torch.rand(len(seq), generator=generator) < self.uniform
-        return torch.where(anywhere, (u * self.start_fraction * (self.lengths[seq] - 1)).long(), bounded)
+        return (first + u * (span - first).clamp(min=0)).long()

@@ -209,7 +209,6 @@ class TrackingEnv(EnvBase):
             self.cfg.start_fraction,
             self.cfg.start_frontier if self.cfg.training else None,
             self.cfg.start_window,
-            self.cfg.start_uniform,
         )
 
     def _make_specs(self) -> None:

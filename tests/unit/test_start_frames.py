@@ -102,22 +102,3 @@ def test_a_start_window_keeps_starts_just_before_the_failure():
     assert StartFrames(torch.tensor([400]), 0.98, window=60).window is None  # no frontier: the paper's draw
     with pytest.raises(ValueError, match="start_window"):
         StartFrames(torch.tensor([400]), 0.98, frontier=40, window=0)
-
-
-def test_a_uniform_share_of_starts_covers_the_whole_clip_past_the_frontier():
-    """``stage.env.start_uniform``: that share of the starts is the paper's draw over the clip, the rest stay within
-    the frontier; without a frontier it changes nothing."""
-    starts = StartFrames(torch.tensor([400]), 0.98, frontier=40, uniform=0.25)
-    starts.set_failures(torch.tensor([100]))
-    t = starts.sample(torch.zeros(4000, dtype=torch.long), torch.Generator().manual_seed(0))
-    past = (t >= 140).float().mean()  # the uniform draw puts 0.25 * (391 - 140) / 391 = 16% of starts past it
-    assert 0.13 < float(past) < 0.19 and int(t.max()) > 380
-    plain = StartFrames(torch.tensor([400]), 0.98, uniform=0.25)
-    assert plain.uniform == 0.0 and torch.equal(
-        plain.sample(torch.zeros(50, dtype=torch.long), torch.Generator().manual_seed(1)),
-        StartFrames(torch.tensor([400]), 0.98).sample(
-            torch.zeros(50, dtype=torch.long), torch.Generator().manual_seed(1)
-        ),
-    )
-    with pytest.raises(ValueError, match="start_uniform"):
-        StartFrames(torch.tensor([400]), 0.98, frontier=40, uniform=1.5)
