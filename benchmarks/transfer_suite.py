@@ -23,9 +23,13 @@ folder) and the SR counts every run.
 ``--suite articulated`` runs the articulated suite instead (issue #16: box lids, laptops, bottle caps; generated
 clips as npz, E_a in the table).
 
+``--floor`` trains nothing: it retargets every clip (as each transfer does, from the same disk cache) and prints
+the errors the kinematic fit alone leaves, per clip and fingertip: the floor under any simulated hand's E_j and
+E_ft. Each transfer's ``result.json`` records it too (``retarget_floor``), and the table averages it.
+
 Usage: python benchmarks/transfer_suite.py [--suite capture|articulated] [--out DIR] [--frames 500000] [--jobs 2]
     [--only single_2s,...] [--methods maniptrans,rl_only,retarget_residual] [--embodiment inspire] [--seeds 0,1]
-    [--table-only]
+    [--table-only | --floor]
 """
 
 from __future__ import annotations
@@ -246,6 +250,41 @@ def table(out: Path, names: list[str], suite: str = "capture", seeds: tuple[int,
     return "\n".join(lines)
 
 
+def floor_table(clips: Path, names: list[str], embodiment: str, overrides: list[str]) -> str:
+    """Per clip, the kinematic retargeting's E_j and E_ft (cm, all frames, every hand; no physics), through the
+    transfers' own data config (``data=tracks`` with its preprocessing, the fingertips pressed as they are)."""
+    from hydra import compose, initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    from maniptrans.app import load_embodiment_from_cfg
+    from maniptrans.config import conf_dir, register_configs
+    from maniptrans.data.loaders import load_data
+    from maniptrans.retarget import kinematic_floor, retarget_sequence
+
+    register_configs()
+    GlobalHydra.instance().clear()
+    data = ["data=tracks", f"data.path={clips}", "data.unit_scale=0.001"]
+    with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["stage=transfer", f"embodiment={embodiment}", *data, *overrides])
+    emb = load_embodiment_from_cfg(cfg)
+    seqs = {s.name: s for s in load_data(cfg.data)}
+    lines = [
+        f"kinematic retargeting floor ({embodiment}, no physics, all frames)",
+        "",
+        "| clip | E_j (cm) | E_ft (cm) | E_ft per fingertip, thumb..pinky (cm) |",
+        "|---|---:|---:|---|",
+    ]
+    floors = []
+    for name in names:
+        seq = seqs[name]
+        floors.append(f := kinematic_floor(retarget_sequence(seq, emb, sides=seq.sides)))
+        tips = ", ".join(f"{x:.2f}" for x in f["E_ft_cm_per_finger"])
+        lines.append(f"| {name} | {f['E_j_cm']:.2f} | {f['E_ft_cm']:.2f} | {tips} |")
+    e_j, e_ft = (_mean([f[k] for f in floors]) for k in ("E_j_cm", "E_ft_cm"))
+    lines.append(f"| mean of {len(floors)} | {e_j:.2f} | {e_ft:.2f} | |")
+    return "\n".join(lines)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--suite", choices=list(SUITES), default="capture", help="capture-like clips, or articulated")
@@ -259,6 +298,7 @@ def main() -> None:
         "--seeds", default="0", help="comma-separated training seeds (seed and stage.env.seed); SR counts every run"
     )
     ap.add_argument("--table-only", action="store_true", help="print the table of the finished runs")
+    ap.add_argument("--floor", action="store_true", help="print each clip's kinematic retargeting errors; no training")
     ap.add_argument("overrides", nargs="*", help="extra Hydra overrides for every run (e.g. sim.impratio=10)")
     args = ap.parse_args()
     sequences = SUITES[args.suite][0]
@@ -278,6 +318,11 @@ def main() -> None:
     if not seeds or min(seeds) < 0:
         raise SystemExit(f"--seeds {args.seeds!r}: expected at least one seed, none negative")
     args.out.mkdir(parents=True, exist_ok=True)
+    if args.floor:
+        if args.suite != "capture":
+            raise SystemExit("--floor: the capture suite's tracks clips only")
+        print(floor_table(make_clips(args.out, names, args.suite), names, args.embodiment, args.overrides))
+        return
     if not args.table_only:
         clips = make_clips(args.out, names, args.suite)
         jobs = [(n, m, k) for k in seeds for n in names for m in methods]

@@ -83,3 +83,14 @@ def test_the_kinematic_floor_is_averaged_once_per_sequence(suite, tmp_path):
     assert "2 sequences" in line and "E_j 3.00 cm" in line and "E_ft 1.50 cm" in line
     _write(suite.run_dir_of(tmp_path, "none", "maniptrans", 0), "maniptrans", True, False)
     assert "Kinematic" not in suite.table(tmp_path, ["none"])
+
+
+def test_the_floor_table_retargets_a_suite_clip_without_training(suite, tmp_path):
+    clips = suite.make_clips(tmp_path, ["single_box_2s"])
+    text = suite.floor_table(clips, ["single_box_2s"], "inspire", [])
+    row = next(line for line in text.splitlines() if line.startswith("| single_box_2s"))
+    e_j, e_ft, tips = (c.strip() for c in row.split("|")[2:5])
+    per_tip = [float(x) for x in tips.split(",")]
+    assert len(per_tip) == 5 and 0 < float(e_ft) < 5 and 0 < float(e_j) < 5
+    assert abs(sum(per_tip) / 5 - float(e_ft)) < 0.01  # one hand: E_ft is the mean of its five fingertips
+    assert "| mean of 1 |" in text
