@@ -124,10 +124,11 @@ class RetargetResult:
 
 
 def kinematic_floor(results: dict[str, RetargetResult]) -> dict[str, object]:
-    """The errors the retargeting itself leaves, with no physics: a floor for the simulated E_j and E_ft.
+    """The errors the retargeting itself leaves, with no physics: about the best a simulated hand can do.
 
     The robot hand's kinematics (finger lengths, joint limits, a thumb that cannot oppose as the human's does)
-    keep even the best joint-space fit off the human keypoints; a tracking policy adds its dynamic error on top.
+    keep even the best joint-space fit off the human keypoints, and that fit already weights the fingertips 5-25
+    times the other keypoints (REFERENCE.md section 8); a tracking policy adds its dynamic error on top.
 
     Args:
         results: per side, that hand's retargeting of one sequence.
