@@ -82,25 +82,20 @@ def main() -> None:
     ap.add_argument("overrides", nargs="*", help="Hydra overrides choosing the data (default: the bundled samples)")
     args = ap.parse_args()
 
-    from hydra import compose, initialize_config_dir
-    from hydra.core.global_hydra import GlobalHydra
     from omegaconf import OmegaConf
 
     from maniptrans.app import load_embodiment_from_cfg
-    from maniptrans.config import conf_dir, register_configs
+    from maniptrans.config import compose_config
     from maniptrans.data.loaders import load_data
     from maniptrans.envs.config import evaluation_env_config
     from maniptrans.envs.reference import retargeted_inits
     from maniptrans.envs.tracking import TrackingEnv
 
-    register_configs()
     only = [n for n in args.only.split(",") if n]
     print(f"{'sequence':<22}{'hand':<10}{'fails at':>10}{'lifted frames':>15}{'held':>7}{'contacts':>10}")
     seqs = None
     for hand in args.hands.split(","):
-        GlobalHydra.instance().clear()
-        with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
-            cfg = compose(config_name="config", overrides=["stage=transfer", f"embodiment={hand}", *args.overrides])
+        cfg = compose_config(["stage=transfer", f"embodiment={hand}", *args.overrides])
         emb = load_embodiment_from_cfg(cfg)
         if seqs is None:
             seqs = [s for s in load_data(cfg.data) if s.object_names and (not only or s.name in only)]

@@ -52,16 +52,9 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def algo_preset(name: str):
     """``algo=<name>`` as the app composes it (``conf/algo/<name>.yaml`` over its schema), without the early stop."""
-    from hydra import compose, initialize_config_dir
-    from hydra.core.global_hydra import GlobalHydra
+    from maniptrans.config import compose_config
 
-    from maniptrans.config import conf_dir, register_configs
-
-    register_configs()
-    GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=[f"algo={name}", "algo.early_stop_slope=null"])
-    return cfg.algo
+    return compose_config([f"algo={name}", "algo.early_stop_slope=null"]).algo
 
 
 def run(env, policy, algo, stage_cfg, meta: dict, iterations: int, run_dir: Path, threads: int) -> dict:

@@ -253,19 +253,13 @@ def table(out: Path, names: list[str], suite: str = "capture", seeds: tuple[int,
 def floor_table(clips: Path, names: list[str], embodiment: str, overrides: list[str]) -> str:
     """Per clip, the kinematic retargeting's E_j and E_ft (cm, all frames, every hand; no physics), through the
     transfers' own data config (``data=tracks`` with its preprocessing, the fingertips pressed as they are)."""
-    from hydra import compose, initialize_config_dir
-    from hydra.core.global_hydra import GlobalHydra
-
     from maniptrans.app import load_embodiment_from_cfg
-    from maniptrans.config import conf_dir, register_configs
+    from maniptrans.config import compose_config
     from maniptrans.data.loaders import load_data
     from maniptrans.retarget import kinematic_floor, retarget_sequence
 
-    register_configs()
-    GlobalHydra.instance().clear()
     data = ["data=tracks", f"data.path={clips}", "data.unit_scale=0.001"]
-    with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=["stage=transfer", f"embodiment={embodiment}", *data, *overrides])
+    cfg = compose_config(["stage=transfer", f"embodiment={embodiment}", *data, *overrides])
     emb = load_embodiment_from_cfg(cfg)
     seqs = {s.name: s for s in load_data(cfg.data)}
     lines = [

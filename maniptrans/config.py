@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from hydra.core.config_store import ConfigStore
-from omegaconf import MISSING, OmegaConf
+from omegaconf import MISSING, DictConfig, OmegaConf
 
 from maniptrans.envs.config import EnvConfig, TaskConfig
 
@@ -116,6 +116,22 @@ def project_root() -> Path:
 def conf_dir() -> Path:
     """Absolute path of the Hydra config root, so the app works from any working directory."""
     return Path(__file__).resolve().parents[1] / "conf"
+
+
+def compose_config(overrides: list[str]) -> DictConfig:
+    """The app's config for ``overrides``, as ``python -m maniptrans`` composes it, for scripts and tests: the
+    schemas registered, the config roots of ``$MANIPTRANS_CONF_DIRS`` (users' own hands) on Hydra's search path."""
+    from hydra import compose, initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    from maniptrans.embodiments.registry import env_conf_dirs
+
+    register_configs()
+    GlobalHydra.instance().clear()
+    extra = [f"file://{p.resolve()}" for p in env_conf_dirs()]
+    search = [f"hydra.searchpath=[{','.join(extra)}]"] if extra else []
+    with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
+        return compose(config_name="config", overrides=[*search, *overrides])
 
 
 def import_target(path: str, key: str):

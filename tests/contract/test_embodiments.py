@@ -3,10 +3,8 @@
 import mujoco
 import numpy as np
 import pytest
-from hydra import compose, initialize_config_dir
-from hydra.core.global_hydra import GlobalHydra
 
-from maniptrans.config import conf_dir, register_configs
+from maniptrans.config import compose_config
 from maniptrans.data.objects import RigidObject, make_mesh
 from maniptrans.embodiments import Embodiment, list_embodiments
 from maniptrans.sim.scene import build_scene
@@ -16,14 +14,7 @@ EMBODIMENTS = sorted(list_embodiments())
 
 def compose_cfg(overrides):
     """The app config, with the config roots of $MANIPTRANS_CONF_DIRS on Hydra's search path (users' own hands)."""
-    from maniptrans.embodiments.registry import env_conf_dirs
-
-    register_configs()
-    GlobalHydra.instance().clear()
-    extra = [f"file://{p.resolve()}" for p in env_conf_dirs()]
-    search = [f"hydra.searchpath=[{','.join(extra)}]"] if extra else []
-    with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
-        return compose(config_name="config", overrides=[*search, *overrides])
+    return compose_config(overrides)
 
 
 def test_all_four_hands_registered():
