@@ -236,7 +236,7 @@ def _train_residual(cfg: DictConfig, run_dir: Path, seq=None, emb=None) -> Train
     from maniptrans.data.articulated import whole_mesh
     from maniptrans.data.loaders import load_data
     from maniptrans.envs.config import evaluation_env_config
-    from maniptrans.envs.reference import retargeted_inits
+    from maniptrans.envs.reference import hand_inits
     from maniptrans.envs.tracking import TrackingEnv
     from maniptrans.retarget import kinematic_floor, retarget_sequence
     from maniptrans.rl.train import (
@@ -250,8 +250,9 @@ def _train_residual(cfg: DictConfig, run_dir: Path, seq=None, emb=None) -> Train
 
     emb = emb or load_embodiment_from_cfg(cfg)
     seq = seq if seq is not None else select_sequence(cfg, load_data(cfg.data))
-    inits = retargeted_inits(emb, [seq], seq.sides)
-    floor = kinematic_floor(retarget_sequence(seq, emb, sides=seq.sides))  # the inits' solve, from the disk cache
+    retargeted = retarget_sequence(seq, emb, sides=seq.sides)
+    inits = [hand_inits(retargeted)]
+    floor = kinematic_floor(retargeted)
     base = cfg.stage.base
     env_cfg = cfg.stage.env
     if base in BASE_OBSERVATIONS:  # the base reads an observation group (the retargeted action, the wrist PD)

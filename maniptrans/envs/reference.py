@@ -227,9 +227,10 @@ def retargeted_inits(
 
     from maniptrans.retarget import retarget_sequence
 
-    out = []
     bar = tqdm(sequences, desc=f"retarget ({embodiment.name})", unit="seq", disable=len(sequences) < 2, leave=False)
-    for seq in bar:
-        res = retarget_sequence(seq, embodiment, settings, sides=sides)
-        out.append({s: HandInit(res[s].root_pos.float(), res[s].root_quat.float(), res[s].q.float()) for s in sides})
-    return out
+    return [hand_inits(retarget_sequence(seq, embodiment, settings, sides=sides)) for seq in bar]
+
+
+def hand_inits(results: dict) -> dict[str, HandInit]:
+    """Initial robot states per side from that side's :class:`~maniptrans.retarget.RetargetResult`."""
+    return {s: HandInit(r.root_pos.float(), r.root_quat.float(), r.q.float()) for s, r in results.items()}
