@@ -83,9 +83,17 @@ METHODS = {
     "rl_only": "none",
     "retarget_residual": "retarget",
     "maniptrans_wrist_pd": "imitator_wrist_pd",
+    "maniptrans_retarget_joints": "imitator_wrist",
 }
 DEFAULT_METHODS = ("maniptrans", "rl_only", "retarget_residual")  # the paper's Table 1 (and Retarget-Only)
-ROW_ORDER = ("maniptrans", "retarget_only", "rl_only", "retarget_residual", "maniptrans_wrist_pd")
+ROW_ORDER = (
+    "maniptrans",
+    "retarget_only",
+    "rl_only",
+    "retarget_residual",
+    "maniptrans_wrist_pd",
+    "maniptrans_retarget_joints",
+)
 
 
 def make_clips(out: Path, names: list[str], suite: str = "capture") -> Path:

@@ -73,6 +73,7 @@ class ResidualBase(enum.StrEnum):
 
     imitator = "imitator"
     imitator_wrist_pd = "imitator_wrist_pd"  # the imitators plus a wrist pull to the retargeted root (a departure)
+    imitator_wrist = "imitator_wrist"  # the imitators' wrist commands, the retargeted joint targets (a departure)
     retarget = "retarget"
     none = "none"
 
@@ -676,7 +677,8 @@ class ResidualStageConfig(TrainStageConfig):
     sequence: str | None = None  # name of the sequence in ``data`` to train on (default: the first with objects)
     warmup_epochs: int = 10  # linear learning-rate warm-up from 1e-6 (iterations)
     # what the residual corrects: imitator (ManipTrans), imitator_wrist_pd (the imitators plus a pull of the wrists
-    # towards the retargeted root: a departure, no gain measured), retarget (the
+    # towards the retargeted root: a departure, no gain measured), imitator_wrist (the imitators' wrist commands and
+    # the retargeted joint targets: a departure, README "Measured departures"), retarget (the
     # Retarget+Residual baseline: the retargeted action, observed through env task residual_retarget) or none (the
     # RL-Only baseline: no imitator)
     base: ResidualBase = ResidualBase.imitator

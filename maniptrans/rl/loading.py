@@ -30,6 +30,7 @@ DEFAULT_METHOD_NAMES: dict[tuple[str, str | None], str] = {
     ("imitator", None): "imitator",
     ("residual", "imitator"): "maniptrans",
     ("residual", "imitator_wrist_pd"): "maniptrans_wrist_pd",
+    ("residual", "imitator_wrist"): "maniptrans_retarget_joints",
     ("residual", "none"): "rl_only",
     ("residual", "retarget"): "retarget_residual",
 }

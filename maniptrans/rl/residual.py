@@ -74,6 +74,31 @@ class WristFeedbackBase(nn.Module):
         return self.imitators(*groups).index_add(1, self.wrist_columns, groups[self.index])
 
 
+class RetargetJointsBase(nn.Module):
+    """The frozen imitators' wrist commands with the retargeted joint targets: ``(B, A)``.
+
+    The joints come from the ``retarget_action`` observation group (``(B, A)``: the next frame's retargeted angles
+    in action units, :func:`maniptrans.envs.observations.retarget_action`), the wrist commands from the imitators.
+    An imitator drives a finger the object blocks past its limit, towards human keypoints it cannot reach, and
+    keeps it there while the human lets go; the retargeted angles open as the human hand opens (a departure from
+    the paper: README, "Measured departures").
+
+    Args:
+        imitators: the frozen imitators (:class:`ImitatorBase`).
+        index: position of the ``retarget_action`` group among the observation groups.
+        wrist_columns: ``(H * 6,)`` the action columns of the hands' wrist commands.
+    """
+
+    def __init__(self, imitators: ImitatorBase, index: int, wrist_columns: torch.Tensor):
+        super().__init__()
+        self.imitators, self.index = imitators, index
+        self.register_buffer("wrist_columns", wrist_columns.long().clone(), persistent=False)
+
+    def forward(self, *groups: torch.Tensor) -> torch.Tensor:
+        wrists = self.imitators(*groups).index_select(1, self.wrist_columns)
+        return groups[self.index].index_copy(1, self.wrist_columns, wrists)
+
+
 def wrist_columns(action_dim: int, num_hands: int) -> torch.Tensor:
     """``(H * 6,)`` the columns of each hand's six wrist commands (actions are ``[wrist (6), joints (n)]`` per
     hand, hands concatenated)."""

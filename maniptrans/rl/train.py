@@ -45,6 +45,7 @@ from maniptrans.rl.residual import (
     GroupBase,
     ImitatorBase,
     ResidualPolicyNet,
+    RetargetJointsBase,
     WristFeedbackBase,
     ZeroBase,
     wrist_columns,
@@ -142,16 +143,18 @@ def load_imitator(path: str | Path) -> tuple[NormalizedInput, dict]:
 RESIDUAL_BASES = {
     "imitator": "maniptrans",
     "imitator_wrist_pd": "maniptrans_wrist_pd",
+    "imitator_wrist": "maniptrans_retarget_joints",
     "retarget": "retarget_residual",
     "none": "rl_only",
 }
 #: bases built on the frozen imitators (they need stage.imitator_ckpt)
-IMITATOR_BASES = ("imitator", "imitator_wrist_pd")
+IMITATOR_BASES = ("imitator", "imitator_wrist_pd", "imitator_wrist")
 #: base -> (the task file whose observation groups the base reads, the group): the env's task gets them
 #: (:func:`maniptrans.envs.tasks.with_base_observations`)
 BASE_OBSERVATIONS = {
     "retarget": ("residual_retarget", "retarget_action"),
     "imitator_wrist_pd": ("residual_wrist_pd", "wrist_feedback"),
+    "imitator_wrist": ("residual_retarget", "retarget_action"),
 }
 
 
@@ -189,7 +192,9 @@ def build_residual_policy(
         net_cfg: network sizes.
         imitator_paths: imitator checkpoint per side (the bases of :data:`IMITATOR_BASES` only).
         base: ``"imitator"`` (ManipTrans: frozen imitators, one per side), ``"imitator_wrist_pd"`` (the imitators
-            plus the env's ``wrist_feedback`` observation: :class:`WristFeedbackBase`), ``"retarget"``
+            plus the env's ``wrist_feedback`` observation: :class:`WristFeedbackBase`), ``"imitator_wrist"`` (the
+            imitators' wrist commands and the env's ``retarget_action`` joints: :class:`RetargetJointsBase`),
+            ``"retarget"``
             (Retarget+Residual: the env's ``retarget_action`` observation) or ``"none"`` (RL-Only: the correction
             alone).
     """
@@ -207,6 +212,9 @@ def build_residual_policy(
         if base == "imitator_wrist_pd":
             cols = wrist_columns(env.action_dim, len(env.sides))
             base_net = WristFeedbackBase(base_net, groups.index("wrist_feedback"), cols)
+        elif base == "imitator_wrist":
+            cols = wrist_columns(env.action_dim, len(env.sides))
+            base_net = RetargetJointsBase(base_net, groups.index("retarget_action"), cols)
     elif base == "retarget":
         base_net = GroupBase(groups.index("retarget_action"))
     else:

@@ -106,6 +106,28 @@ def test_the_wrist_pd_base_adds_the_wrist_feedback_to_the_imitators_wrists_only(
         build_residual_policy(_env("residual"), NET, paths, base="imitator_wrist_pd")
 
 
+def test_the_retarget_joints_base_takes_the_imitators_wrists_and_the_retargeted_joints():
+    """``imitator_wrist``: each hand's six wrist commands from its imitator, its joint targets the retargeted
+    ones (the ``retarget_action`` observation)."""
+    from maniptrans.config import project_root
+
+    env = _env("residual_retarget")
+    paths = {"right": str(project_root() / "embodiments" / "mano" / "imitator_right.pt")}
+    plain = build_residual_policy(env, NET, paths, base="imitator")
+    hybrid = build_residual_policy(env, NET, paths, base="imitator_wrist")
+    td = env.reset()
+    for _ in range(3):
+        td = env.step(td.set("action", torch.full((td.shape[0], env.action_dim), 0.5)))["next"]
+    imitator = plain.actor_net.base_action(*[td["observation", g] for g in plain.groups])
+    base = hybrid.actor_net.base_action(*[td["observation", g] for g in hybrid.groups])
+    retargeted = td["observation", "retarget_action"]
+    assert torch.allclose(base[:, :6], imitator[:, :6])
+    assert torch.allclose(base[:, 6:], retargeted[:, 6:])
+    assert not torch.allclose(imitator[:, 6:], retargeted[:, 6:], atol=0.05)  # the two joint sources differ
+    with pytest.raises(ValueError, match="residual_retarget"):
+        build_residual_policy(_env("residual"), NET, paths, base="imitator_wrist")
+
+
 def test_a_base_observation_group_the_task_already_gives_is_kept():
     from maniptrans.envs.tasks import resolve_task_node, with_base_observations
 
