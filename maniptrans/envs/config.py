@@ -69,6 +69,10 @@ class EnvConfig:
     init_noise_pos: float = 0.01  # m, imitator only
     init_noise_rot_deg: float = 10.0
     init_noise_joint: float = 0.05  # rad
+    # the reference of frame t + 1 + lookahead_frames is packed as well (ahead_root_pos, ahead_tip_dist, ahead_q),
+    # for the ``lookahead`` observation group (conf/task/residual_lookahead.yaml; a departure: the paper's policies
+    # see frame t + 1 only); 0: not packed
+    lookahead_frames: int = 0
     success_margin: int = 4  # an episode succeeds when it reaches frame T - 1 - margin without failing
     # run a step's rewards, terminations and observations through torch.compile (~3x faster terms; the first
     # env of a shape compiles for ~20 s, later runs load Inductor's cache)

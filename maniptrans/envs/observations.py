@@ -113,6 +113,24 @@ def object_target(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
     return torch.cat([_flat(per_obj), _flat(per_hand)], -1)
 
 
+def lookahead(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
+    """Per hand, what lies ``k`` frames past the next one (``env.lookahead_frames``; a departure: the paper's policies
+    see the next frame only): the robot-root target minus the root position (3, m), the reference fingertip-object
+    distances (5, m, at most 1) and the retargeted joints in action units (n, [-1, 1] over the joint limits).
+
+    A policy that sees only the next frame learns of a release when the human hand already lifts off; this shows the
+    withdrawal and the opening fingers ``k`` frames earlier.
+
+    Raises:
+        KeyError: the reference rows carry no look-ahead (``env.lookahead_frames`` is 0).
+    """
+    if "ahead_q" not in r:
+        raise KeyError("observation 'lookahead' needs the reference rows of frame t + k: set env.lookahead_frames > 0")
+    lo, hi = c.joint_limits[..., 0].to(s.q), c.joint_limits[..., 1].to(s.q)
+    joints = (2 * (r["ahead_q"] - lo) / (hi - lo).clamp_min(1e-9) - 1).clamp(-1, 1)
+    return _flat(torch.cat([r["ahead_root_pos"] - s.root_pos, r["ahead_tip_dist"].clamp(max=1.0), joints], -1))
+
+
 def articulation(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
     """Per articulated object: joint value, velocity, and the next reference frame's minus them (4 each)."""
     return torch.cat([s.art_q, s.art_dq, r["art_q"] - s.art_q, r["art_dq"] - s.art_dq], -1)

@@ -52,6 +52,9 @@ FRAME_FIELDS = (
 OBJECT_FIELDS = ("obj_pos", "obj_quat", "obj_lin_vel", "obj_ang_vel")
 #: per articulated object (A of them): its joint value (rad or m) and velocity
 ARTICULATION_FIELDS = ("art_q", "art_dq")
+#: with a look-ahead of k frames: the robot-root target, the reference fingertip-object distances and the retargeted
+#: joints of frame t + k (clamped to the last frame), packed beside frame t's
+LOOKAHEAD_FIELDS = {"ahead_root_pos": "root_pos", "ahead_tip_dist": "tip_dist", "ahead_q": "init_q"}
 _TABLE_SOURCE = {"q": "init_q"}
 
 
@@ -71,6 +74,8 @@ class ReferenceBank:
         hands: the embodiment's :class:`Hand` per side (for the keypoint map of the tracked points).
         inits: per sequence, ``{side: HandInit}`` (retargeted states); None uses :func:`aligned_init`.
         device: where the tensors live.
+        lookahead: ``k`` > 0 packs :data:`LOOKAHEAD_FIELDS` too: each frame's row also holds frame ``t + k``'s
+            values (the last frame's past the end).
 
     Raises:
         ValueError: a sequence lacks a side, or the sequences' objects differ.
@@ -83,6 +88,7 @@ class ReferenceBank:
         hands: dict[str, Hand],
         inits: list[dict[str, HandInit]] | None = None,
         device: torch.device | str = "cpu",
+        lookahead: int = 0,
     ):
         if not sequences:
             raise ValueError("at least one sequence is needed")
@@ -96,6 +102,9 @@ class ReferenceBank:
                     f"sequences in one environment must share their objects: '{seq.name}' has "
                     f"{seq.object_names}, '{sequences[0].name}' has {objects}"
                 )
+        if lookahead < 0:
+            raise ValueError(f"lookahead: expected a number of frames >= 0, got {lookahead}")
+        self.lookahead = int(lookahead)
         self.sides, self.object_names = list(sides), list(objects)
         self.names = [s.name for s in sequences]
         self.length = torch.tensor([s.num_frames for s in sequences], device=device)
@@ -169,9 +178,14 @@ class ReferenceBank:
         S, T = self.wrist_pos.shape[:2]
         fields = FRAME_FIELDS + (OBJECT_FIELDS if self.obj_pos is not None else ())
         fields += ARTICULATION_FIELDS if self.art_q is not None else ()
+        fields += tuple(LOOKAHEAD_FIELDS) if self.lookahead else ()
+        ahead = torch.clamp(torch.arange(T) + self.lookahead, max=T - 1)  # padding repeats each clip's last frame
         parts, col = [], 0
         for name in fields:
-            x = getattr(self, _TABLE_SOURCE.get(name, name))
+            if name in LOOKAHEAD_FIELDS:
+                x = getattr(self, LOOKAHEAD_FIELDS[name]).index_select(1, ahead.to(self.wrist_pos.device))
+            else:
+                x = getattr(self, _TABLE_SOURCE.get(name, name))
             shape = tuple(x.shape[2:])
             width = math.prod(shape)
             parts.append(x.reshape(S, T, width).to(TERM_DTYPE))

@@ -88,7 +88,7 @@ class TrackingEnv(EnvBase):
         self.embodiment, self.sides = embodiment, sides
         hands = {s: embodiment.hand(s) for s in sides}
         self.sequences = list(sequences)
-        self.bank = ReferenceBank(sequences, sides, hands, inits)
+        self.bank = ReferenceBank(sequences, sides, hands, inits, lookahead=cfg.lookahead_frames)
         self.retargeted = inits is not None
         # the scene: objects from the first sequence (all sequences share them)
         names = first.object_names if self.task.needs_objects else []
