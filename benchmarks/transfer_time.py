@@ -8,6 +8,7 @@ evaluations included), the frames it took, and the final policy's E_r/E_t/E_j/E_
 15 minutes on an RTX 4090 for such a sequence.
 
 Usage: python benchmarks/transfer_time.py [--embodiment inspire] [--max-frames 1000000] [--eval-every 2]
+                                          [overrides ...]   (extra Hydra overrides, e.g. stage.base=imitator_wrist)
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ def main() -> None:
     ap.add_argument("--max-frames", type=int, default=1_000_000)
     ap.add_argument("--eval-every", type=int, default=2)
     ap.add_argument("--num-envs", type=int, default=None, help="default: the transfer stage's")
+    ap.add_argument("overrides", nargs="*", help="extra Hydra overrides of the transfer (e.g. stage.base=...)")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         run_dir = Path(tmp) / "transfer"
@@ -50,6 +52,7 @@ def main() -> None:
         ]
         if args.num_envs:
             cmd.append(f"stage.env.num_envs={args.num_envs}")
+        cmd += args.overrides
         t = time.perf_counter()
         proc = subprocess.run(cmd, cwd=ROOT, env={**os.environ, "HYDRA_FULL_ERROR": "1"}, text=True)
         total = time.perf_counter() - t
