@@ -9,7 +9,8 @@ keypoints off the skin, hand size varied) and run through the main job's pipelin
 imitators for a fixed frame budget, stopping at the first successful deterministic rollout
 (``stage.base=imitator`` ManipTrans, ``none`` RL-Only, ``retarget`` Retarget+Residual; every transfer also rolls
 out Retarget-Only). ``--methods maniptrans_wrist_pd`` adds ManipTrans with a wrist PD in its base
-(``stage.base=imitator_wrist_pd``, a departure from the paper).
+(``stage.base=imitator_wrist_pd``, a departure from the paper), ``maniptrans_retarget_joints`` the imitators' wrist
+commands with the retargeted joint targets (``stage.base=imitator_wrist``, a departure).
 
 The suite is resumable: each (sequence, method) run leaves ``<out>/runs/<sequence>/<method>/result.json`` and is
 skipped when rerun; jobs run one single-thread process per core (``--jobs``). The sequences are regenerated
@@ -77,7 +78,7 @@ ARTICULATED_SUITE = {
     "bottle_cap_5s": ("bottle_cap", 72, 5.0, ("cylinder",)),
 }
 SUITES = {"capture": (SUITE, SUITE_VERSION), "articulated": (ARTICULATED_SUITE, ARTICULATED_VERSION)}
-#: method -> stage.base; maniptrans_wrist_pd (the imitators plus a wrist PD, a departure) runs on request only
+#: method -> stage.base; maniptrans_wrist_pd and maniptrans_retarget_joints (departures) run on request only
 METHODS = {
     "maniptrans": "imitator",
     "rl_only": "none",
