@@ -50,7 +50,22 @@ class ImitatorBase(nn.Module):
         return torch.cat([im(*groups[: self.n_groups]) for im in self.imitators], -1)
 
 
-class WristFeedbackBase(nn.Module):
+class ImitatorsWithGroup(nn.Module):
+    """The frozen imitators and one observation group, which a subclass combines on the wrist columns.
+
+    Args:
+        imitators: the frozen imitators (:class:`ImitatorBase`).
+        index: position of the group among the observation groups.
+        wrist_columns: ``(H * 6,)`` the action columns of the hands' wrist commands (:func:`wrist_columns`).
+    """
+
+    def __init__(self, imitators: ImitatorBase, index: int, wrist_columns: torch.Tensor):
+        super().__init__()
+        self.imitators, self.index = imitators, index
+        self.register_buffer("wrist_columns", wrist_columns.long().clone(), persistent=False)
+
+
+class WristFeedbackBase(ImitatorsWithGroup):
     """The frozen imitators' actions plus a wrist feedback group added to every hand's wrist commands: ``(B, A)``.
 
     The feedback is the ``wrist_feedback`` observation group (``(B, H * 6)``: a proportional pull towards the
@@ -65,16 +80,11 @@ class WristFeedbackBase(nn.Module):
         wrist_columns: ``(H * 6,)`` the action columns of the hands' wrist commands, in the group's order.
     """
 
-    def __init__(self, imitators: ImitatorBase, index: int, wrist_columns: torch.Tensor):
-        super().__init__()
-        self.imitators, self.index = imitators, index
-        self.register_buffer("wrist_columns", wrist_columns.long().clone(), persistent=False)
-
     def forward(self, *groups: torch.Tensor) -> torch.Tensor:
         return self.imitators(*groups).index_add(1, self.wrist_columns, groups[self.index])
 
 
-class RetargetJointsBase(nn.Module):
+class RetargetJointsBase(ImitatorsWithGroup):
     """The frozen imitators' wrist commands with the retargeted joint targets: ``(B, A)``.
 
     The joints come from the ``retarget_action`` observation group (``(B, A)``: the next frame's retargeted angles
@@ -88,11 +98,6 @@ class RetargetJointsBase(nn.Module):
         index: position of the ``retarget_action`` group among the observation groups.
         wrist_columns: ``(H * 6,)`` the action columns of the hands' wrist commands.
     """
-
-    def __init__(self, imitators: ImitatorBase, index: int, wrist_columns: torch.Tensor):
-        super().__init__()
-        self.imitators, self.index = imitators, index
-        self.register_buffer("wrist_columns", wrist_columns.long().clone(), persistent=False)
 
     def forward(self, *groups: torch.Tensor) -> torch.Tensor:
         wrists = self.imitators(*groups).index_select(1, self.wrist_columns)
