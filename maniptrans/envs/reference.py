@@ -103,7 +103,7 @@ class ReferenceBank:
                     f"{seq.object_names}, '{sequences[0].name}' has {objects}"
                 )
         if lookahead < 0:
-            raise ValueError(f"lookahead: expected a number of frames >= 0, got {lookahead}")
+            raise ValueError(f"lookahead (env.lookahead_frames): expected a number of frames >= 0, got {lookahead}")
         self.lookahead = int(lookahead)
         self.sides, self.object_names = list(sides), list(objects)
         self.names = [s.name for s in sequences]

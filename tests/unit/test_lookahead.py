@@ -48,5 +48,5 @@ def test_without_packed_rows_the_observation_says_what_to_set():
     assert "ahead_q" not in env.bank.unpack(env.next_reference_rows())
     with pytest.raises(KeyError, match="lookahead_frames"):
         lookahead(env.state, env.bank.unpack(env.next_reference_rows()), env.obs_ctx)
-    with pytest.raises(ValueError, match="lookahead"):
+    with pytest.raises(ValueError, match="env.lookahead_frames"):
         type(env.bank)(env.sequences, env.sides, {"right": env.embodiment.hand("right")}, lookahead=-1)
