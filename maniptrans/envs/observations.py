@@ -113,6 +113,12 @@ def object_target(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
     return torch.cat([_flat(per_obj), _flat(per_hand)], -1)
 
 
+def joint_action_units(q: torch.Tensor, limits: torch.Tensor) -> torch.Tensor:
+    """Joint angles ``(N, H, n)`` (rad) in action units: [-1, 1] over the joint limits ``(H, n, 2)``, clamped."""
+    lo, hi = limits[..., 0].to(q), limits[..., 1].to(q)
+    return (2 * (q - lo) / (hi - lo).clamp_min(1e-9) - 1).clamp(-1, 1)
+
+
 def lookahead(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
     """Per hand, what lies ``k`` frames past the next one (``env.lookahead_frames``; a departure: the paper's policies
     see the next frame only): the robot-root target minus the root position (3, m), the reference fingertip-object
@@ -126,8 +132,7 @@ def lookahead(s: SimState, r: dict, c: ObsContext) -> torch.Tensor:
     """
     if "ahead_q" not in r:
         raise KeyError("observation 'lookahead' needs the reference rows of frame t + k: set env.lookahead_frames > 0")
-    lo, hi = c.joint_limits[..., 0].to(s.q), c.joint_limits[..., 1].to(s.q)
-    joints = (2 * (r["ahead_q"] - lo) / (hi - lo).clamp_min(1e-9) - 1).clamp(-1, 1)
+    joints = joint_action_units(r["ahead_q"], c.joint_limits)
     return _flat(torch.cat([r["ahead_root_pos"] - s.root_pos, r["ahead_tip_dist"].clamp(max=1.0), joints], -1))
 
 
@@ -156,8 +161,7 @@ def retarget_action(
     Joints: the retargeted angles of the next frame ``r["q"]`` mapped to [-1, 1] by the joint limits. Wrist:
     :func:`wrist_pd` with ``gains``.
     """
-    lo, hi = c.joint_limits[..., 0].to(s.q), c.joint_limits[..., 1].to(s.q)
-    joints = (2 * (r["q"] - lo) / (hi - lo).clamp_min(1e-9) - 1).clamp(-1, 1)
+    joints = joint_action_units(r["q"], c.joint_limits)
     return _flat(torch.cat([wrist_pd(s, r, gains), joints], -1))
 
 

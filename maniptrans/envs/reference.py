@@ -179,11 +179,12 @@ class ReferenceBank:
         fields = FRAME_FIELDS + (OBJECT_FIELDS if self.obj_pos is not None else ())
         fields += ARTICULATION_FIELDS if self.art_q is not None else ()
         fields += tuple(LOOKAHEAD_FIELDS) if self.lookahead else ()
-        ahead = torch.clamp(torch.arange(T) + self.lookahead, max=T - 1)  # padding repeats each clip's last frame
+        # frame t + k of every row, clamped (the padding repeats each clip's last frame)
+        ahead = (torch.arange(T, device=self.wrist_pos.device) + self.lookahead).clamp(max=T - 1)
         parts, col = [], 0
         for name in fields:
             if name in LOOKAHEAD_FIELDS:
-                x = getattr(self, LOOKAHEAD_FIELDS[name]).index_select(1, ahead.to(self.wrist_pos.device))
+                x = getattr(self, LOOKAHEAD_FIELDS[name]).index_select(1, ahead)
             else:
                 x = getattr(self, _TABLE_SOURCE.get(name, name))
             shape = tuple(x.shape[2:])
