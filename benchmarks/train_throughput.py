@@ -18,6 +18,7 @@ frozen forward is a small share of the update).
 
 Usage: python benchmarks/train_throughput.py [--iterations 4] [--num-envs 128] [--threads 0]
                                              [--rows imitator,residual,bimanual] [--nets ppo_cpu,ppo] [--compile]
+                                             [--collect-threads N]
 """
 
 from __future__ import annotations
@@ -57,12 +58,17 @@ def algo_preset(name: str):
     return compose_config([f"algo={name}", "algo.early_stop_slope=null"]).algo
 
 
-def run(env, policy, algo, stage_cfg, meta: dict, iterations: int, run_dir: Path, threads: int) -> dict:
+def run(
+    env, policy, algo, stage_cfg, meta: dict, iterations: int, run_dir: Path, threads: int, collect_threads=None
+) -> dict:
     """Train for ``iterations`` PPO iterations (no checkpoints on the way, no evaluation), recording the physics;
     then replay it. Adds ``raw_frames_per_s`` to the training summary."""
     frames = env.cfg.num_envs * algo.horizon * iterations
     stage_cfg = OmegaConf.merge(stage_cfg, {"total_frames": frames, "checkpoint_every": 10**6})
-    collector, logger = OmegaConf.structured(CollectorConfig()), OmegaConf.structured(LoggerConfig(progress=False))
+    collector = OmegaConf.structured(CollectorConfig())
+    if collect_threads is not None:
+        collector.torch_threads = collect_threads or None
+    logger = OmegaConf.structured(LoggerConfig(progress=False))
     with PhysicsRecorder(env.backend) as recorder:
         result = train(TrainingRun(env, policy, algo, collector, logger, stage_cfg, run_dir, meta))
     seconds = replay_seconds(env.scene.model, recorder, threads, env.backend.qpos.numpy())
@@ -88,6 +94,12 @@ def main() -> None:
     ap.add_argument("--rows", default="imitator,residual,bimanual")
     ap.add_argument("--nets", default="ppo_cpu,ppo")
     ap.add_argument("--compile", action="store_true", help="stage.env.compile=true (compiling is not timed)")
+    ap.add_argument(
+        "--collect-threads",
+        type=int,
+        default=None,
+        help="collector.torch_threads (default: the collector's default; 0: null, torch's own setting throughout)",
+    )
     args = ap.parse_args()
     threads = args.threads or os.cpu_count()
     torch.set_num_threads(threads)
@@ -141,7 +153,17 @@ def main() -> None:
                 if args.compile:  # compile the step's terms outside the timing (later runs load Inductor's cache)
                     with torch.no_grad():
                         env.rollout(2, policy.actor, break_when_any_done=False)
-                result = run(env, policy, algo, cfg, meta, args.iterations, Path(tmp) / f"{r}_{net}", threads)
+                result = run(
+                    env,
+                    policy,
+                    algo,
+                    cfg,
+                    meta,
+                    args.iterations,
+                    Path(tmp) / f"{r}_{net}",
+                    threads,
+                    args.collect_threads,
+                )
                 print(row(r, net, result), flush=True)
                 del env, policy
 

@@ -615,6 +615,10 @@ class CollectorConfig:
     # collect the next batch in a background thread while PPO updates on this one (a policy lag of one batch;
     # maniptrans/rl/overlap.py); give the physics and the update one thread each (sim.threads)
     overlap: bool = False
+    # torch's intra-op threads while collecting (the env's and the policy's small tensors; the update keeps all of
+    # them): 1 left the physics thread pool the cores and trained 22-27% more frames/s on 2 cores (README,
+    # "Throughput"); null leaves torch's setting (sim.threads or all cores) for both; ignored with overlap
+    torch_threads: int | None = 1
 
 
 @dataclass

@@ -255,6 +255,31 @@ class TimedPolicy(nn.Module):
         return out
 
 
+class CollectionThreads:
+    """Torch's intra-op threads while the collector runs, and all of them again for the update.
+
+    The env's and the policy's tensors during collection are small (a few hundred rows), so a second torch thread
+    buys nothing there, while its OpenMP workers compete for the cores with the physics thread pool; the update's
+    1024-row minibatches do use them.
+
+    Args:
+        collect_threads: torch threads while collecting (None: leave torch's setting alone).
+        enabled: False with ``collector.overlap`` (the collector runs beside the update; the setting is global).
+    """
+
+    def __init__(self, collect_threads: int | None, enabled: bool = True):
+        self.update_threads = torch.get_num_threads()
+        self.collect_threads = collect_threads if enabled and collect_threads else None
+
+    def collect(self) -> None:
+        if self.collect_threads is not None:
+            torch.set_num_threads(self.collect_threads)
+
+    def update(self) -> None:
+        if self.collect_threads is not None:
+            torch.set_num_threads(self.update_threads)
+
+
 class DivergenceError(RuntimeError):
     """Too many simulation steps diverged for the run's results to mean anything."""
 
@@ -428,19 +453,22 @@ def train(run: TrainingRun) -> dict[str, Any]:
     best_rank, improved_at = None, None  # the best periodic evaluation's rank and its iteration (early stop)
     first_success = None
     initial_eval = None
+    overlap = bool(collector_cfg.get("overlap", False))
+    threads = CollectionThreads(collector_cfg.get("torch_threads"), enabled=not overlap)
     if ppo.state.frames == 0:
         if eval_env_factory is not None and stage_cfg.get("eval_initial", True):
             initial_eval, failures = evaluate_with_failures(eval_env_factory, policy.actor)
             if bound_starts:
                 _bound_starts(env, failures)
+        threads.collect()
         ppo.warm_up_normalizer(env, algo_cfg.horizon)
+        threads.update()
         env.curriculum.frames = 0
     frames_per_batch = env.cfg.num_envs * algo_cfg.horizon
     # whole batches up to the budget; a finished run gets none (a resumed one is not extended by a stray batch)
     remaining = max(stage_cfg.total_frames - ppo.state.frames, 0)
     remaining = -(-remaining // frames_per_batch) * frames_per_batch
     timer: dict[str, float] = {}
-    overlap = bool(collector_cfg.get("overlap", False))
 
     def make_collector(actor):
         return hydra.utils.instantiate(collector_cfg.collector)(
@@ -485,7 +513,9 @@ def train(run: TrainingRun) -> dict[str, Any]:
     last = {}
     start = time.perf_counter()
     total_inference = 0.0
+    threads.collect()
     for batch in collector:
+        threads.update()
         timer_inf = timer.pop("inference", 0.0)
         total_inference += timer_inf
         t_phase.lap("collect")
@@ -563,6 +593,8 @@ def train(run: TrainingRun) -> dict[str, Any]:
         if stop_early(ppo.should_stop(mean_reward), it, improved_at) and stage_cfg.get("early_stop", True):
             stopped_early = True
             break
+        threads.collect()
+    threads.update()
     bar.close()
     if remaining:
         collector.shutdown()
