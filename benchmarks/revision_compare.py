@@ -108,6 +108,12 @@ def main() -> None:
         if any(key not in rows for rows in results["baseline"] + results["this"]):
             print(f"{key:>24}  (not in every run of both trees: the baseline's script may print another table)")
             continue
+        if len({len(rows[key]) for rows in results["baseline"] + results["this"]}) > 1:
+            print(f"{key:>24}  (its columns differ between the trees: the baseline's script prints another table)")
+            for name in ("baseline", "this"):
+                for rows in results[name]:
+                    print(f"{name:>24}  {' '.join(f'{v:,.3f}' for v in rows[key])}")
+            continue
         for c in range(len(results["this"][0][key])):
             b = statistics.median(rows[key][c] for rows in results["baseline"])
             t = statistics.median(rows[key][c] for rows in results["this"])
