@@ -38,8 +38,11 @@ def test_unset_or_overlapped_leaves_the_threads_alone(two_threads, kwargs):
     assert torch.get_num_threads() == 2
 
 
-def _threads_seen(tmp_path: Path, monkeypatch, collector: CollectorConfig) -> tuple[set[int], set[int]]:
-    """Train three tiny iterations; the torch thread counts seen by the env's steps and by the PPO updates."""
+def _threads_seen(
+    tmp_path: Path, monkeypatch, collector: CollectorConfig, fail_at_step: int | None = None
+) -> tuple[set[int], set[int]]:
+    """Train three tiny iterations; the torch thread counts seen by the env's steps and by the PPO updates (the
+    env's step raises at step ``fail_at_step`` when given)."""
     emb = load_embodiment("mano")
     seq, init = fk_sequence(("right",), T=30, return_init=True)
     env = TrackingEnv(
@@ -52,7 +55,12 @@ def _threads_seen(tmp_path: Path, monkeypatch, collector: CollectorConfig) -> tu
 
     def counted_step(td):
         in_steps.add(torch.get_num_threads())
+        if counted_step.calls == fail_at_step:
+            raise RuntimeError("physics broke")
+        counted_step.calls += 1
         return step(td)
+
+    counted_step.calls = 0
 
     env._step = counted_step
     update = PPO.update
@@ -86,3 +94,9 @@ def test_training_collects_on_one_thread_and_updates_on_all(tmp_path, monkeypatc
 def test_null_keeps_torch_s_setting_for_both(tmp_path, monkeypatch, two_threads):
     in_steps, in_updates = _threads_seen(tmp_path, monkeypatch, CollectorConfig(torch_threads=None))
     assert in_steps == {2} and in_updates == {2}
+
+
+def test_a_failing_collection_gives_the_threads_back(tmp_path, monkeypatch, two_threads):
+    with pytest.raises(RuntimeError, match="physics broke"):
+        _threads_seen(tmp_path, monkeypatch, CollectorConfig(), fail_at_step=20)  # in the second batch
+    assert torch.get_num_threads() == 2
