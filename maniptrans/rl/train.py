@@ -8,6 +8,7 @@ and shows a progress bar; checkpoints are written atomically and ``resume`` cont
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import time
 from collections.abc import Callable
@@ -271,13 +272,27 @@ class CollectionThreads:
         self.update_threads = torch.get_num_threads()
         self.collect_threads = collect_threads if enabled and collect_threads else None
 
-    def collect(self) -> None:
-        if self.collect_threads is not None:
-            torch.set_num_threads(self.collect_threads)
-
-    def update(self) -> None:
-        if self.collect_threads is not None:
+    @contextlib.contextmanager
+    def collecting(self):
+        """Torch on the collection's threads inside the block, on the update's after it, however it ends."""
+        if self.collect_threads is None:
+            yield
+            return
+        torch.set_num_threads(self.collect_threads)
+        try:
+            yield
+        finally:
             torch.set_num_threads(self.update_threads)
+
+    def batches(self, collector):
+        """The collector's batches, each collected on the collection's threads and handed over on the update's."""
+        iterator = iter(collector)
+        while True:
+            with self.collecting():
+                batch = next(iterator, None)
+            if batch is None:
+                return
+            yield batch
 
 
 class DivergenceError(RuntimeError):
@@ -460,9 +475,8 @@ def train(run: TrainingRun) -> dict[str, Any]:
             initial_eval, failures = evaluate_with_failures(eval_env_factory, policy.actor)
             if bound_starts:
                 _bound_starts(env, failures)
-        threads.collect()
-        ppo.warm_up_normalizer(env, algo_cfg.horizon)
-        threads.update()
+        with threads.collecting():
+            ppo.warm_up_normalizer(env, algo_cfg.horizon)
         env.curriculum.frames = 0
     frames_per_batch = env.cfg.num_envs * algo_cfg.horizon
     # whole batches up to the budget; a finished run gets none (a resumed one is not extended by a stray batch)
@@ -513,92 +527,84 @@ def train(run: TrainingRun) -> dict[str, Any]:
     last = {}
     start = time.perf_counter()
     total_inference = 0.0
-    threads.collect()
-    try:  # torch's threads come back to the update's however the loop ends
-        for batch in collector:
-            threads.update()
-            timer_inf = timer.pop("inference", 0.0)
-            total_inference += timer_inf
-            t_phase.lap("collect")
-            ppo.prepare(batch)
-            stats = ppo.update(batch, lagged=overlap)
-            if overlap:
-                collector.publish()
-            t_phase.lap("update")
-            ppo.state.frames += batch.numel()
-            nxt = batch["next"]
-            mean_reward = float(nxt["reward"].mean())
-            done = nxt["done"]
-            reached = float(nxt["info", "reached_end"][done].float().mean()) if done.any() else float("nan")
-            # frames an episode lasted when it ended (the learning signal per-step rewards hide: longer episodes reach
-            # harder frames)
-            episode_frames = float(nxt["info", "episode_steps"][done].float().mean()) if done.any() else float("nan")
-            last = {
-                "reward": mean_reward,
-                "reached_end_rate": reached,
-                "E_j_cm": float(nxt["info", "joint_error"].mean()) * 100,
-                "E_ft_cm": float(nxt["info", "tip_error"].mean()) * 100,
-                "episode_frames": episode_frames,
-                **stats,
-            }
-            sim_time = t_phase.totals.get("collect", 0.0)
-            it = ppo.state.iteration
-            if it % logger_cfg.log_every == 0:
-                for k, v in last.items():
-                    writer.add_scalar(f"train/{k}", v, ppo.state.frames)
-                for k, v in nxt["reward_terms"].items():
-                    writer.add_scalar(f"reward_terms/{k}", float(v.mean()), ppo.state.frames)
-                for k, v in env.curriculum.values().items():
-                    writer.add_scalar(f"curriculum/{k}", v, ppo.state.frames)
-                elapsed = time.perf_counter() - start
-                writer.add_scalar("perf/frames_per_s", ppo.state.frames / max(elapsed, 1e-9), ppo.state.frames)
-                writer.add_scalar(
-                    "perf/share_simulation", (sim_time - total_inference) / max(elapsed, 1e-9), ppo.state.frames
-                )
-                writer.add_scalar("perf/share_inference", total_inference / max(elapsed, 1e-9), ppo.state.frames)
-                writer.add_scalar(
-                    "perf/share_update", t_phase.totals.get("update", 0.0) / max(elapsed, 1e-9), ppo.state.frames
-                )
-                writer.add_scalar("perf/diverged_total", env.diverged_total, ppo.state.frames)
-            _check_divergence(env.diverged_total, ppo.state.frames, batch.numel(), stage_cfg)
-            bar.update(batch.numel())
-            bar.set_postfix(
-                reward=f"{mean_reward:.3f}",
-                end=f"{reached:.2f}",
-                ft=f"{last['E_ft_cm']:.2f}cm",
-                fps=f"{ppo.state.frames / max(time.perf_counter() - start, 1e-9):.0f}",
+    for batch in threads.batches(collector):
+        timer_inf = timer.pop("inference", 0.0)
+        total_inference += timer_inf
+        t_phase.lap("collect")
+        ppo.prepare(batch)
+        stats = ppo.update(batch, lagged=overlap)
+        if overlap:
+            collector.publish()
+        t_phase.lap("update")
+        ppo.state.frames += batch.numel()
+        nxt = batch["next"]
+        mean_reward = float(nxt["reward"].mean())
+        done = nxt["done"]
+        reached = float(nxt["info", "reached_end"][done].float().mean()) if done.any() else float("nan")
+        # frames an episode lasted when it ended (the learning signal per-step rewards hide: longer episodes reach
+        # harder frames)
+        episode_frames = float(nxt["info", "episode_steps"][done].float().mean()) if done.any() else float("nan")
+        last = {
+            "reward": mean_reward,
+            "reached_end_rate": reached,
+            "E_j_cm": float(nxt["info", "joint_error"].mean()) * 100,
+            "E_ft_cm": float(nxt["info", "tip_error"].mean()) * 100,
+            "episode_frames": episode_frames,
+            **stats,
+        }
+        sim_time = t_phase.totals.get("collect", 0.0)
+        it = ppo.state.iteration
+        if it % logger_cfg.log_every == 0:
+            for k, v in last.items():
+                writer.add_scalar(f"train/{k}", v, ppo.state.frames)
+            for k, v in nxt["reward_terms"].items():
+                writer.add_scalar(f"reward_terms/{k}", float(v.mean()), ppo.state.frames)
+            for k, v in env.curriculum.values().items():
+                writer.add_scalar(f"curriculum/{k}", v, ppo.state.frames)
+            elapsed = time.perf_counter() - start
+            writer.add_scalar("perf/frames_per_s", ppo.state.frames / max(elapsed, 1e-9), ppo.state.frames)
+            writer.add_scalar(
+                "perf/share_simulation", (sim_time - total_inference) / max(elapsed, 1e-9), ppo.state.frames
             )
-            if eval_every and eval_env_factory is not None and it % eval_every == 0:
-                ev, failures = evaluate_with_failures(eval_env_factory, policy.actor)
-                if bound_starts:
-                    _bound_starts(env, failures)
-                for k, v in ev.items():
-                    writer.add_scalar(f"eval/{k}", v, ppo.state.frames)
-                if best_rank is None or evaluation_rank(ev) > best_rank:
-                    best_rank, improved_at = evaluation_rank(ev), it
-                if stage_cfg.get("keep_best", True) and (
-                    best is None or evaluation_rank(ev) > evaluation_rank(best[1])
-                ):
-                    best = (save_checkpoint(ckpt_dir / BEST_CHECKPOINT, payload()), ev, it, ppo.state.frames)
-                if first_success is None and ev["success_rate"] >= 1.0:
-                    first_success = {
-                        "iteration": it,
-                        "frames": ppo.state.frames,
-                        "wall_s": round(time.perf_counter() - start, 1),
-                        "eval": ev,
-                    }
-                    log.info("every evaluation rollout succeeds after %d frames", ppo.state.frames)
-                    if stage_cfg.get("stop_on_success"):
-                        stopped_early = True
-                        break
-            if it % stage_cfg.checkpoint_every == 0:
-                save_checkpoint(ckpt_dir / f"ckpt_{it:06d}.pt", payload())
-            if stop_early(ppo.should_stop(mean_reward), it, improved_at) and stage_cfg.get("early_stop", True):
-                stopped_early = True
-                break
-            threads.collect()
-    finally:
-        threads.update()
+            writer.add_scalar("perf/share_inference", total_inference / max(elapsed, 1e-9), ppo.state.frames)
+            writer.add_scalar(
+                "perf/share_update", t_phase.totals.get("update", 0.0) / max(elapsed, 1e-9), ppo.state.frames
+            )
+            writer.add_scalar("perf/diverged_total", env.diverged_total, ppo.state.frames)
+        _check_divergence(env.diverged_total, ppo.state.frames, batch.numel(), stage_cfg)
+        bar.update(batch.numel())
+        bar.set_postfix(
+            reward=f"{mean_reward:.3f}",
+            end=f"{reached:.2f}",
+            ft=f"{last['E_ft_cm']:.2f}cm",
+            fps=f"{ppo.state.frames / max(time.perf_counter() - start, 1e-9):.0f}",
+        )
+        if eval_every and eval_env_factory is not None and it % eval_every == 0:
+            ev, failures = evaluate_with_failures(eval_env_factory, policy.actor)
+            if bound_starts:
+                _bound_starts(env, failures)
+            for k, v in ev.items():
+                writer.add_scalar(f"eval/{k}", v, ppo.state.frames)
+            if best_rank is None or evaluation_rank(ev) > best_rank:
+                best_rank, improved_at = evaluation_rank(ev), it
+            if stage_cfg.get("keep_best", True) and (best is None or evaluation_rank(ev) > evaluation_rank(best[1])):
+                best = (save_checkpoint(ckpt_dir / BEST_CHECKPOINT, payload()), ev, it, ppo.state.frames)
+            if first_success is None and ev["success_rate"] >= 1.0:
+                first_success = {
+                    "iteration": it,
+                    "frames": ppo.state.frames,
+                    "wall_s": round(time.perf_counter() - start, 1),
+                    "eval": ev,
+                }
+                log.info("every evaluation rollout succeeds after %d frames", ppo.state.frames)
+                if stage_cfg.get("stop_on_success"):
+                    stopped_early = True
+                    break
+        if it % stage_cfg.checkpoint_every == 0:
+            save_checkpoint(ckpt_dir / f"ckpt_{it:06d}.pt", payload())
+        if stop_early(ppo.should_stop(mean_reward), it, improved_at) and stage_cfg.get("early_stop", True):
+            stopped_early = True
+            break
     bar.close()
     if remaining:
         collector.shutdown()

@@ -23,19 +23,20 @@ def two_threads():
     torch.set_num_threads(before)
 
 
-def test_collect_and_update_switch_the_threads(two_threads):
+def test_collecting_switches_the_threads_and_back(two_threads):
     threads = CollectionThreads(1)
-    threads.collect()
-    assert torch.get_num_threads() == 1
-    threads.update()
+    with threads.collecting():
+        assert torch.get_num_threads() == 1
     assert torch.get_num_threads() == 2
+    seen = [torch.get_num_threads() for _ in threads.batches(iter(range(3)))]  # the loop body: the update's
+    assert seen == [2, 2, 2]
 
 
 @pytest.mark.parametrize("kwargs", [{"collect_threads": None}, {"collect_threads": 1, "enabled": False}])
 def test_unset_or_overlapped_leaves_the_threads_alone(two_threads, kwargs):
     threads = CollectionThreads(**kwargs)
-    threads.collect()
-    assert torch.get_num_threads() == 2
+    with threads.collecting():
+        assert torch.get_num_threads() == 2
 
 
 def _threads_seen(
