@@ -1,14 +1,16 @@
 """Reward terms (REFERENCE.md section 5), pure functions ``(state, ref, ctx, **params) -> (N,)``.
 
 A task lists its terms in ``conf/task/<task>.yaml`` with their parameters (weights and decays live there, not
-here). Most terms are ``weight * exp(-decay * error)``; hand terms are summed over the hands (bimanual), object
-terms over the objects. ``ref`` holds the reference at the frame the state should match (see
+here). Most terms are ``weight * exp(-decay * error)``, written as their error function ``(N, M)`` under
+:func:`exp_reward`; hand terms are summed over the hands (bimanual), object terms over the objects. ``ref``
+holds the reference at the frame the state should match (see
 :meth:`maniptrans.envs.reference.ReferenceBank.frame`), plus the robot-root targets. A term marked
 :func:`per_group` returns ``{finger group: (N,)}`` (one reward column each) instead.
 """
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -53,14 +55,39 @@ def exp_term(weight: float, decay: float, error: torch.Tensor) -> torch.Tensor:
     return weight * torch.exp(-decay * error)
 
 
-def wrist_pos(s: SimState, ref: dict, ctx: RewardContext, *, weight: float, decay: float) -> torch.Tensor:
-    """``w exp(-decay d)``: robot root vs its target from the human wrist (m)."""
-    return exp_term(weight, decay, (s.root_pos - ref["root_pos"]).norm(dim=-1)).sum(-1)
+def exp_reward(error: Callable) -> Callable:
+    """The reward term ``sum_m weight * exp(-decay * e_m)`` of an error function ``(state, ref, ctx, **params) ->
+    (N, M)`` (one column per hand or object, in its units).
+
+    The term takes the error function's parameters plus keyword-only ``weight`` and ``decay``, and keeps the error
+    function as ``term.error``: the step's terms evaluate every such term with one ``exp`` over all their columns
+    (:func:`maniptrans.envs.step_terms.reward_terms`), the same values as calling each.
+    """
+
+    def term(s: SimState, ref: dict, ctx: RewardContext, *, weight: float, decay: float, **params) -> torch.Tensor:
+        return exp_term(weight, decay, error(s, ref, ctx, **params)).sum(-1)
+
+    sig = inspect.signature(error)
+    extra = [inspect.Parameter(k, inspect.Parameter.KEYWORD_ONLY, annotation=float) for k in ("weight", "decay")]
+    params = list(sig.parameters.values())
+    term.__signature__ = sig.replace(parameters=params[:3] + extra + params[3:])
+    term.__annotations__ = {**getattr(error, "__annotations__", {}), "weight": float, "decay": float}
+    term.__name__, term.__qualname__, term.__module__ = error.__name__, error.__qualname__, error.__module__
+    term.__doc__ = error.__doc__
+    term.error = error
+    return term
 
 
-def wrist_rot(s: SimState, ref: dict, ctx: RewardContext, *, weight: float, decay: float) -> torch.Tensor:
-    """``w exp(-decay angle)`` between the robot root and its target orientation (rad)."""
-    return exp_term(weight, decay, quat_angle(s.root_quat, ref["root_quat"])).sum(-1)
+@exp_reward
+def wrist_pos(s: SimState, ref: dict, ctx: RewardContext) -> torch.Tensor:
+    """Per hand ``(N, H)``: robot root vs its target from the human wrist (m)."""
+    return (s.root_pos - ref["root_pos"]).norm(dim=-1)
+
+
+@exp_reward
+def wrist_rot(s: SimState, ref: dict, ctx: RewardContext) -> torch.Tensor:
+    """Per hand ``(N, H)``: angle between the robot root and its target orientation (rad)."""
+    return quat_angle(s.root_quat, ref["root_quat"])
 
 
 @per_group
@@ -72,51 +99,58 @@ def fingers(s: SimState, ref: dict, ctx: RewardContext) -> dict[str, torch.Tenso
     return {name: r[:, g] for g, name in enumerate(ctx.group_names)}
 
 
-def wrist_vel(s: SimState, ref: dict, ctx: RewardContext, *, weight: float, decay: float) -> torch.Tensor:
-    """``w exp(-decay mean |v - v_ref|)``: wrist linear velocity (m/s)."""
-    return exp_term(weight, decay, (s.root_lin_vel - ref["wrist_lin_vel"]).abs().mean(-1)).sum(-1)
+@exp_reward
+def wrist_vel(s: SimState, ref: dict, ctx: RewardContext) -> torch.Tensor:
+    """Per hand ``(N, H)``: mean ``|v - v_ref|`` of the wrist linear velocity (m/s)."""
+    return (s.root_lin_vel - ref["wrist_lin_vel"]).abs().mean(-1)
 
 
-def wrist_ang_vel(s: SimState, ref: dict, ctx: RewardContext, *, weight: float, decay: float) -> torch.Tensor:
-    """``w exp(-decay mean |w - w_ref|)``: wrist angular velocity (rad/s)."""
-    return exp_term(weight, decay, (s.root_ang_vel - ref["wrist_ang_vel"]).abs().mean(-1)).sum(-1)
+@exp_reward
+def wrist_ang_vel(s: SimState, ref: dict, ctx: RewardContext) -> torch.Tensor:
+    """Per hand ``(N, H)``: mean ``|w - w_ref|`` of the wrist angular velocity (rad/s)."""
+    return (s.root_ang_vel - ref["wrist_ang_vel"]).abs().mean(-1)
 
 
-def joints_vel(s: SimState, ref: dict, ctx: RewardContext, *, weight: float, decay: float) -> torch.Tensor:
-    """``w exp(-decay mean |v_k - v_k,ref|)`` over the tracked points (m/s)."""
-    err = (s.points_vel - ref["points_vel"]).abs().mean((-1, -2))
-    return exp_term(weight, decay, err).sum(-1)
+@exp_reward
+def joints_vel(s: SimState, ref: dict, ctx: RewardContext) -> torch.Tensor:
+    """Per hand ``(N, H)``: mean ``|v_k - v_k,ref|`` over the tracked points (m/s)."""
+    return (s.points_vel - ref["points_vel"]).abs().mean((-1, -2))
 
 
-def power(s: SimState, ref: dict, ctx: RewardContext, *, weight: float, decay: float) -> torch.Tensor:
-    """Smoothness: ``w exp(-decay sum |tau qdot|)`` over the finger joints (W)."""
-    return exp_term(weight, decay, (s.joint_torque * s.dq).abs().sum(-1)).sum(-1)
+@exp_reward
+def power(s: SimState, ref: dict, ctx: RewardContext) -> torch.Tensor:
+    """Smoothness, per hand ``(N, H)``: ``sum |tau qdot|`` over the finger joints (W)."""
+    return (s.joint_torque * s.dq).abs().sum(-1)
 
 
-def wrist_power(s: SimState, ref: dict, ctx: RewardContext, *, weight: float, decay: float) -> torch.Tensor:
-    """``w exp(-decay (|F . v| + |T . w|))``: the wrist actuation power (W)."""
-    pw = (s.wrist_force * s.root_lin_vel).sum(-1).abs() + (s.wrist_torque * s.root_ang_vel).sum(-1).abs()
-    return exp_term(weight, decay, pw).sum(-1)
+@exp_reward
+def wrist_power(s: SimState, ref: dict, ctx: RewardContext) -> torch.Tensor:
+    """Per hand ``(N, H)``: the wrist actuation power ``|F . v| + |T . w|`` (W)."""
+    return (s.wrist_force * s.root_lin_vel).sum(-1).abs() + (s.wrist_torque * s.root_ang_vel).sum(-1).abs()
 
 
-def object_pos(s: SimState, ref: dict, ctx: RewardContext, *, weight: float, decay: float) -> torch.Tensor:
-    """``w exp(-decay d)`` per object: position error (m)."""
-    return exp_term(weight, decay, object_distances(s, ref)).sum(-1)
+@exp_reward
+def object_pos(s: SimState, ref: dict, ctx: RewardContext) -> torch.Tensor:
+    """Per object ``(N, K)``: position error (m)."""
+    return object_distances(s, ref)
 
 
-def object_rot(s: SimState, ref: dict, ctx: RewardContext, *, weight: float, decay: float) -> torch.Tensor:
-    """``w exp(-decay angle)`` per object: rotation error (rad)."""
-    return exp_term(weight, decay, object_angles(s, ref)).sum(-1)
+@exp_reward
+def object_rot(s: SimState, ref: dict, ctx: RewardContext) -> torch.Tensor:
+    """Per object ``(N, K)``: rotation error (rad)."""
+    return object_angles(s, ref)
 
 
-def object_vel(s: SimState, ref: dict, ctx: RewardContext, *, weight: float, decay: float) -> torch.Tensor:
-    """``w exp(-decay mean |v - v_ref|)`` per object: linear velocity (m/s)."""
-    return exp_term(weight, decay, (s.obj_lin_vel - ref["obj_lin_vel"]).abs().mean(-1)).sum(-1)
+@exp_reward
+def object_vel(s: SimState, ref: dict, ctx: RewardContext) -> torch.Tensor:
+    """Per object ``(N, K)``: mean ``|v - v_ref|`` of the linear velocity (m/s)."""
+    return (s.obj_lin_vel - ref["obj_lin_vel"]).abs().mean(-1)
 
 
-def object_ang_vel(s: SimState, ref: dict, ctx: RewardContext, *, weight: float, decay: float) -> torch.Tensor:
-    """``w exp(-decay mean |w - w_ref|)`` per object: angular velocity (rad/s)."""
-    return exp_term(weight, decay, (s.obj_ang_vel - ref["obj_ang_vel"]).abs().mean(-1)).sum(-1)
+@exp_reward
+def object_ang_vel(s: SimState, ref: dict, ctx: RewardContext) -> torch.Tensor:
+    """Per object ``(N, K)``: mean ``|w - w_ref|`` of the angular velocity (rad/s)."""
+    return (s.obj_ang_vel - ref["obj_ang_vel"]).abs().mean(-1)
 
 
 def contact_weights(tip_dist: torch.Tensor, near: float, width: float) -> torch.Tensor:
@@ -124,13 +158,13 @@ def contact_weights(tip_dist: torch.Tensor, near: float, width: float) -> torch.
     return ((near - tip_dist) / width).clamp(0.0, 1.0)
 
 
-def contact(
-    s: SimState, ref: dict, ctx: RewardContext, *, weight: float, decay: float, near: float, width: float
-) -> torch.Tensor:
-    """``w exp(-decay / (sum_i |f_i| w_i + 1e-5))`` per hand (forces in N), with the fingertip weights
-    :func:`contact_weights` of the reference fingertip-to-object distances (``near``, ``width`` in m)."""
+@exp_reward
+def contact(s: SimState, ref: dict, ctx: RewardContext, *, near: float, width: float) -> torch.Tensor:
+    """Per hand ``(N, H)``: ``1 / (sum_i |f_i| w_i + 1e-5)`` (1/N), so the term is ``w exp(-decay / (sum_i |f_i|
+    w_i + 1e-5))`` (forces in N), with the fingertip weights :func:`contact_weights` of the reference
+    fingertip-to-object distances (``near``, ``width`` in m)."""
     total = (contact_magnitudes(s) * contact_weights(ref["tip_dist"], near, width)).sum(-1)  # (N, H)
-    return (weight * torch.exp(-decay / (total + 1e-5))).sum(-1)
+    return 1.0 / (total + 1e-5)
 
 
 def _joint_units(s: SimState, slide_scale: float) -> torch.Tensor:
@@ -138,15 +172,13 @@ def _joint_units(s: SimState, slide_scale: float) -> torch.Tensor:
     return torch.where(s.art_hinge, 1.0, slide_scale).to(s.art_q.dtype)
 
 
-def object_articulation(
-    s: SimState, ref: dict, ctx: RewardContext, *, weight: float, decay: float, slide_scale: float
-) -> torch.Tensor:
-    """``w exp(-decay |theta - theta_ref|)`` per articulated object (rad; a slide's m times ``slide_scale``)."""
-    return exp_term(weight, decay, articulation_errors(s, ref) * _joint_units(s, slide_scale)).sum(-1)
+@exp_reward
+def object_articulation(s: SimState, ref: dict, ctx: RewardContext, *, slide_scale: float) -> torch.Tensor:
+    """Per articulated object ``(N, A)``: ``|theta - theta_ref|`` (rad; a slide's m times ``slide_scale``)."""
+    return articulation_errors(s, ref) * _joint_units(s, slide_scale)
 
 
-def object_articulation_vel(
-    s: SimState, ref: dict, ctx: RewardContext, *, weight: float, decay: float, slide_scale: float
-) -> torch.Tensor:
-    """``w exp(-decay |dtheta - dtheta_ref|)`` per articulated object (rad/s; a slide's m/s times ``slide_scale``)."""
-    return exp_term(weight, decay, (s.art_dq - ref["art_dq"]).abs() * _joint_units(s, slide_scale)).sum(-1)
+@exp_reward
+def object_articulation_vel(s: SimState, ref: dict, ctx: RewardContext, *, slide_scale: float) -> torch.Tensor:
+    """Per articulated object ``(N, A)``: ``|dtheta - dtheta_ref|`` (rad/s; a slide's m/s times ``slide_scale``)."""
+    return (s.art_dq - ref["art_dq"]).abs() * _joint_units(s, slide_scale)

@@ -10,6 +10,7 @@ eagerly.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import logging
 from collections.abc import Callable
 
@@ -39,10 +40,69 @@ def observation_groups(task: Task, s: SimState, next_ref: dict, ctx: ObsContext)
     return [torch.nan_to_num(fn(s, next_ref, ctx)).float() for fn in task.observations.values()]
 
 
-def reward_terms(task: Task, s: SimState, ref: dict, ctx: RewardContext) -> torch.Tensor:
-    """``(N, T)`` every reward column of ``task``, in :meth:`Task.reward_names` order (NaN -> 0)."""
+class ExpRewards:
+    """The ``weight * exp(-decay * error)`` terms of a task (:func:`~maniptrans.envs.rewards.exp_reward`), evaluated
+    together: their error columns concatenated, one ``exp``, and a 0/1 matrix that sums each term's columns (its hands
+    or objects) into its reward column. About 4 small ops per term fewer than evaluating them one by one.
+
+    Args:
+        task: the task; its terms without an error function are left to :func:`reward_terms`.
+    """
+
+    def __init__(self, task: Task):
+        self.slots: list[int] = []  # index of each exp term among the task's reward entries
+        self.errors: list[tuple] = []  # (error function, its other parameters)
+        weights, decays = [], []
+        for i, fn in enumerate(task.rewards.values()):
+            params = dict(fn.keywords) if isinstance(fn, functools.partial) else {}
+            error = getattr(fn.func if isinstance(fn, functools.partial) else fn, "error", None)
+            if error is None or "weight" not in params or "decay" not in params:
+                continue
+            weights.append(float(params.pop("weight")))
+            decays.append(float(params.pop("decay")))
+            self.slots.append(i)
+            self.errors.append((error, params))
+        self.weights, self.decays = weights, decays
+        self._constants: dict[tuple, tuple[torch.Tensor, torch.Tensor, torch.Tensor]] = {}
+
+    def _constants_for(self, widths: tuple[int, ...], dtype: torch.dtype, device: torch.device):
+        """Per error column its weight and minus its decay ``(C,)``, and the ``(C, E)`` column-to-term sum."""
+        key = (widths, dtype, device)
+        if key not in self._constants:
+            term = torch.repeat_interleave(torch.arange(len(widths)), torch.tensor(widths))  # (C,)
+            weight = torch.tensor(self.weights, dtype=dtype)[term]
+            neg_decay = -torch.tensor(self.decays, dtype=dtype)[term]
+            sums = torch.nn.functional.one_hot(term, len(widths)).to(dtype)
+            self._constants[key] = (weight.to(device), neg_decay.to(device), sums.to(device))
+        return self._constants[key]
+
+    def __call__(self, s: SimState, ref: dict, ctx: RewardContext) -> torch.Tensor:
+        """``(N, E)`` the exp terms' reward columns, in :attr:`slots` order."""
+        errors = [error(s, ref, ctx, **params) for error, params in self.errors]
+        flat = torch.cat(errors, -1)  # (N, C)
+        weight, neg_decay, sums = self._constants_for(tuple(e.shape[-1] for e in errors), flat.dtype, flat.device)
+        return (torch.exp(flat * neg_decay) * weight) @ sums
+
+
+def reward_terms(task: Task, s: SimState, ref: dict, ctx: RewardContext, exp: ExpRewards | None = None) -> torch.Tensor:
+    """``(N, T)`` every reward column of ``task``, in :meth:`Task.reward_names` order (NaN -> 0).
+
+    Args:
+        task: which terms.
+        s: the state.
+        ref: the reference at the frame the state should match.
+        ctx: the finger groups.
+        exp: ``ExpRewards(task)``, to evaluate its exp terms together (the same values); None calls every term.
+    """
+    batched = {}
+    if exp is not None and exp.slots:
+        together = exp(s, ref, ctx)
+        batched = {slot: together[:, j] for j, slot in enumerate(exp.slots)}
     columns = []
-    for fn in task.rewards.values():
+    for i, fn in enumerate(task.rewards.values()):
+        if i in batched:
+            columns.append(batched[i])
+            continue
         out = fn(s, ref, ctx)
         columns.extend(out.values() if isinstance(out, dict) else [out])
     return torch.nan_to_num(torch.stack(columns, -1), nan=0.0)
@@ -91,6 +151,7 @@ class StepTerms:
     ):
         self.task, self.unpack, self.reward_ctx, self.group_threshold = task, unpack, reward_ctx, group_threshold
         self.obs_ctx, self.has_objects, self.has_articulation = obs_ctx, has_objects, has_articulation
+        self.exp_rewards = ExpRewards(task)
         self._run = torch.compile(self.compute, dynamic=False) if compile else self.compute
         self._compiled = compile
 
@@ -121,7 +182,7 @@ class StepTerms:
         """
         s = SimState(**dict(zip(STATE_FIELDS, fields, strict=True)))
         ref, next_ref = self.unpack(ref_rows), self.unpack(next_rows)
-        terms = reward_terms(self.task, s, ref, self.reward_ctx)
+        terms = reward_terms(self.task, s, ref, self.reward_ctx, self.exp_rewards)
         touching = contact_magnitudes(s) > 1e-6  # (N, H, 5)
         hand = touching.any(-1, keepdim=True)
         if s.hand_contacts is not None:

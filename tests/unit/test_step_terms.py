@@ -96,3 +96,34 @@ def test_the_whole_hand_contact_sensor_sees_the_palm():
     touching = torch.stack(touching)  # (90, 2)
     assert (touching[:40] == 0).all()  # approaching: nothing touches
     assert (touching[80:] > 0).all()  # holding: both hands touch
+
+
+def test_the_exp_terms_evaluated_together_equal_each_term_called_alone():
+    """ExpRewards: one exp over every ``weight * exp(-decay * error)`` term gives each term's own value."""
+    from maniptrans.envs.step_terms import ExpRewards, reward_terms
+
+    env = moving_env(compile=False)
+    ref = env.bank.unpack(env.reference_rows())
+    together = ExpRewards(env.task)
+    assert len(together.slots) >= 10  # the wrist, velocity, power, object and contact terms
+    env.state.derived.clear()
+    alone = reward_terms(env.task, env.state, ref, env.reward_ctx)
+    env.state.derived.clear()
+    batched = reward_terms(env.task, env.state, ref, env.reward_ctx, together)
+    assert alone.abs().sum() > 0
+    torch.testing.assert_close(batched, alone, atol=1e-6, rtol=1e-6)
+
+
+def test_an_exp_term_keeps_its_parameters_checked():
+    """A term made by exp_reward takes weight and decay plus its error's own parameters, and nothing else."""
+    import pytest
+
+    from maniptrans.envs.tasks import build_term
+
+    entry = {"_target_": "maniptrans.envs.rewards.contact", "_partial_": True, "weight": 1.0, "decay": 1.0}
+    with pytest.raises(ValueError, match="near"):
+        build_term(entry, ("state", "ref", "ctx"), "rewards.contact")  # its error needs near and width
+    term = build_term({**entry, "near": 0.03, "width": 0.01}, ("state", "ref", "ctx"), "rewards.contact")
+    assert term.keywords == {"weight": 1.0, "decay": 1.0, "near": 0.03, "width": 0.01}
+    with pytest.raises(ValueError, match="gain"):
+        build_term({**entry, "near": 0.03, "width": 0.01, "gain": 2.0}, ("state", "ref", "ctx"), "rewards.contact")
