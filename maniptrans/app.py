@@ -108,7 +108,7 @@ def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     from maniptrans.envs.config import evaluation_env_config
     from maniptrans.envs.reference import retargeted_inits
     from maniptrans.envs.tracking import TrackingEnv
-    from maniptrans.rl.train import TrainingRun, build_imitator_policy, train
+    from maniptrans.rl.train import TrainingRun, build_imitator_policy, init_actor_from, train
 
     emb = load_embodiment_from_cfg(cfg)
     side = cfg.stage.side
@@ -124,6 +124,9 @@ def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     inits = retargeted_inits(emb, train_seqs, [side])
     env = TrackingEnv(emb, train_seqs, cfg.stage.env, cfg.sim, [side], inits, cfg.objects)
     policy = build_imitator_policy(env, cfg.algo.network)
+    init_from = cfg.stage.get("init_from")
+    if init_from:
+        init_actor_from(policy, init_from, str(side), emb.name, cfg.algo.network)
     # evaluation envs are small and short-lived: not worth compiling their terms
     eval_cfg = evaluation_env_config(cfg.stage.env, len(held_out))
 
@@ -133,6 +136,8 @@ def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
         )
 
     meta = {"task": "imitator", "embodiment": emb.name, "side": str(side), "sequences": [s.name for s in train_seqs]}
+    if init_from:
+        meta["init_from"] = str(init_from)
     resolved = OmegaConf.to_container(cfg, resolve=True, enum_to_str=True)
     result = train(
         TrainingRun(env, policy, cfg.algo, cfg.collector, cfg.logger, cfg.stage, run_dir, meta, resolved, eval_env)

@@ -670,6 +670,9 @@ class ImitatorStageConfig(TrainStageConfig):
 
     name: str = "imitator"
     side: Side = Side.right
+    # fine-tune: start from the actor (network, observation normaliser, log-std) of this imitator checkpoint, e.g.
+    # the bundled embodiments/<hand>/imitator_<side>.pt; the critic and the optimiser start fresh. None: from scratch
+    init_from: str | None = None
 
 
 @dataclass

@@ -125,6 +125,29 @@ def build_imitator_policy(env: TrackingEnv, net_cfg) -> Policy:
     return _with_critic(env, net_cfg, actor_net, obs_norm, width, groups, dims)
 
 
+def init_actor_from(policy: Policy, path: str | Path, side: str, embodiment: str, net_cfg) -> dict:
+    """Load the actor of the imitator checkpoint ``path`` into ``policy`` (a fine-tuning start; the critic is left
+    as it is). Returns the checkpoint's meta.
+
+    Raises:
+        ValueError: ``path`` holds no imitator of this hand and side, or one with other observation groups, widths,
+            action size or network layers; the message names the file and what differs.
+    """
+    ck = load_checkpoint(path)
+    meta = ck["meta"]
+    expected = {"task": "imitator", "embodiment": embodiment, "side": side, "groups": policy.groups}
+    expected.update(dims={g: policy.dims[g] for g in policy.groups}, action_dim=policy.actor_net.net.head.out_features)
+    for key, want in expected.items():
+        if meta.get(key) != want:
+            raise ValueError(f"{path}: meta['{key}'] is {meta.get(key)!r}; stage.init_from needs {want!r} here")
+    for key in ("encoder", "trunk"):
+        have, want = list(meta["network"].get(key) or []), list(net_cfg.get(key) or [])
+        if have != want:
+            raise ValueError(f"{path}: network.{key} {have}, algo.network.{key} {want}: set algo.network to match")
+    policy.actor_net.load_state_dict(ck["actor_net"])
+    return meta
+
+
 def load_imitator(path: str | Path) -> tuple[NormalizedInput, dict]:
     """Rebuild a trained imitator policy network from its checkpoint."""
     ck = load_checkpoint(path)
