@@ -30,7 +30,7 @@ E_ft. Each transfer's ``result.json`` records it too (``retarget_floor``), and t
 
 Usage: python benchmarks/transfer_suite.py [--suite capture|articulated] [--out DIR] [--frames 500000] [--jobs 2]
     [--only single_2s,...] [--methods maniptrans,rl_only,retarget_residual] [--embodiment inspire] [--seeds 0,1]
-    [--table-only | --floor]
+    [--full-budget] [--table-only | --floor]
 """
 
 from __future__ import annotations
@@ -158,7 +158,9 @@ def run_one(clips: Path, out: Path, name: str, method: str, seed: int, args) -> 
         f"stage.sequence={name}",
         f"stage.base={METHODS[method]}",
         f"stage.total_frames={args.frames}",
-        "stage.stop_on_success=true",  # wall time and frames to the first successful deterministic rollout
+        # wall time and frames to the first successful deterministic rollout; or the whole budget, the best
+        # evaluation kept (--full-budget)
+        f"stage.stop_on_success={str(not args.full_budget).lower()}",
         "stage.outputs=[table]",
         "sim.threads=1",
         "logger.progress=false",
@@ -299,6 +301,11 @@ def main() -> None:
     ap.add_argument("--embodiment", default="inspire")
     ap.add_argument(
         "--seeds", default="0", help="comma-separated training seeds (seed and stage.env.seed); SR counts every run"
+    )
+    ap.add_argument(
+        "--full-budget",
+        action="store_true",
+        help="train for the whole frame budget instead of stopping at the first success (the best evaluation is kept)",
     )
     ap.add_argument("--table-only", action="store_true", help="print the table of the finished runs")
     ap.add_argument("--floor", action="store_true", help="print each clip's kinematic retargeting errors; no training")
