@@ -397,7 +397,7 @@ class TrackingEnv(EnvBase):
             tensordict: ``(num_envs,)`` the root of the next step (:func:`~torchrl.envs.utils.step_mdp` of a step).
 
         Returns:
-            ``tensordict``, its entries replaced by copies with the reset rows written.
+            A new root: copies of ``tensordict``'s entries with the reset rows written.
         """
         done = tensordict.get("done", None)
         if done is None or tensordict.batch_size != self.batch_size:
@@ -407,12 +407,11 @@ class TrackingEnv(EnvBase):
             return tensordict
         new = self._reset_envs(ids)
         rows = self._reset_output(self._observations(ids, new), ids, new)
-        for key in tensordict.keys(include_nested=True, leaves_only=True):
-            value = tensordict.get(key)
-            fresh = rows.get(key, None)
-            value = value.index_fill(0, ids, 0) if fresh is None else value.index_copy(0, ids, fresh.to(value.dtype))
-            tensordict.set(key, value)
-        return tensordict
+
+        def merge(value: torch.Tensor, fresh: torch.Tensor | None) -> torch.Tensor:
+            return value.index_fill(0, ids, 0) if fresh is None else value.index_copy(0, ids, fresh.to(value.dtype))
+
+        return tensordict.apply(merge, rows, default=None)  # a new root of new tensors, the input untouched
 
     # ------------------------------------------------------------------ step
     def _apply_action(self, action: torch.Tensor) -> None:
