@@ -63,25 +63,28 @@ class ExpRewards:
             self.slots.append(i)
             self.errors.append((error, params))
         self.weights, self.decays = weights, decays
-        self._constants: dict[tuple, tuple[torch.Tensor, torch.Tensor, torch.Tensor]] = {}
+        self.widths: tuple[int, ...] | None = None  # error columns of each term, once :meth:`prepare` saw them
+        self.weight = self.neg_decay = self.sums = None
 
-    def _constants_for(self, widths: tuple[int, ...], dtype: torch.dtype, device: torch.device):
-        """Per error column its weight and minus its decay ``(C,)``, and the ``(C, E)`` column-to-term sum."""
-        key = (widths, dtype, device)
-        if key not in self._constants:
-            term = torch.repeat_interleave(torch.arange(len(widths)), torch.tensor(widths))  # (C,)
-            weight = torch.tensor(self.weights, dtype=dtype)[term]
-            neg_decay = -torch.tensor(self.decays, dtype=dtype)[term]
-            sums = torch.nn.functional.one_hot(term, len(widths)).to(dtype)
-            self._constants[key] = (weight.to(device), neg_decay.to(device), sums.to(device))
-        return self._constants[key]
+    def prepare(self, s: SimState, ref: dict, ctx: RewardContext) -> None:
+        """Fix the constants for the scene's error widths (its hands, objects): per error column its weight and
+        minus its decay ``(C,)``, and the ``(C, E)`` 0/1 column-to-term sum. Call it eagerly before the terms run
+        under ``torch.compile`` (which then sees fixed tensors); :meth:`__call__` calls it when it was not."""
+        widths = tuple(error(s, ref, ctx, **params).shape[-1] for error, params in self.errors)
+        if widths == self.widths:
+            return
+        term = [j for j, w in enumerate(widths) for _ in range(w)]
+        self.weight = torch.tensor([self.weights[j] for j in term], dtype=TERM_DTYPE)
+        self.neg_decay = torch.tensor([-self.decays[j] for j in term], dtype=TERM_DTYPE)
+        self.sums = torch.tensor([[float(j == k) for k in range(len(widths))] for j in term], dtype=TERM_DTYPE)
+        self.widths = widths
 
     def __call__(self, s: SimState, ref: dict, ctx: RewardContext) -> torch.Tensor:
         """``(N, E)`` the exp terms' reward columns, in :attr:`slots` order."""
-        errors = [error(s, ref, ctx, **params) for error, params in self.errors]
-        flat = torch.cat(errors, -1)  # (N, C)
-        weight, neg_decay, sums = self._constants_for(tuple(e.shape[-1] for e in errors), flat.dtype, flat.device)
-        return (torch.exp(flat * neg_decay) * weight) @ sums
+        if self.widths is None:
+            self.prepare(s, ref, ctx)
+        flat = torch.cat([error(s, ref, ctx, **params) for error, params in self.errors], -1)  # (N, C)
+        return (torch.exp(flat * self.neg_decay.to(flat)) * self.weight.to(flat)) @ self.sums.to(flat)
 
 
 def reward_terms(task: Task, s: SimState, ref: dict, ctx: RewardContext, exp: ExpRewards | None = None) -> torch.Tensor:
@@ -199,6 +202,9 @@ class StepTerms:
 
     def __call__(self, state: SimState, ref_rows, next_rows, no_contact, gravity, scale: float):
         """:meth:`compute` on ``state`` (compiled when asked; eager where compiling fails)."""
+        if self.exp_rewards.slots and self.exp_rewards.widths is None:  # eagerly, before any compiled call
+            self.exp_rewards.prepare(state, self.unpack(ref_rows), self.reward_ctx)
+            state.derived.clear()
         args = (
             tuple(getattr(state, k) for k in STATE_FIELDS),
             ref_rows,
