@@ -35,6 +35,18 @@ def test_compiled_step_terms_equal_the_eager_ones():
             assert torch.equal(got, want)
 
 
+def test_the_compiled_step_terms_have_no_graph_break():
+    """A graph break splits the compiled terms into pieces, and a piece that takes the per-step reference dict as an
+    input recompiles on every step until torch.compile gives up on it (the env then runs slower than eager)."""
+    from torch._dynamo.utils import counters
+
+    torch._dynamo.reset()
+    counters.clear()
+    env = moving_env(compile=True)  # three compiled steps
+    assert env.step_terms._compiled
+    assert not counters["graph_break"], dict(counters["graph_break"])
+
+
 def test_a_failing_compiler_falls_back_to_eager(monkeypatch, caplog):
     def broken_compile(fn, **kwargs):
         def run(*args):
