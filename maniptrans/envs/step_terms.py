@@ -52,31 +52,32 @@ class ExpRewards:
     def __init__(self, task: Task):
         self.slots: list[int] = []  # index of each exp term among the task's reward entries
         self.errors: list[tuple] = []  # (error function, its other parameters)
-        weights, decays = [], []
+        self.term_weights: list[float] = []  # per exp term, from its config entry
+        self.term_decays: list[float] = []
         for i, fn in enumerate(task.rewards.values()):
             params = dict(fn.keywords) if isinstance(fn, functools.partial) else {}
             error = getattr(fn.func if isinstance(fn, functools.partial) else fn, "error", None)
             if error is None or "weight" not in params or "decay" not in params:
                 continue
-            weights.append(float(params.pop("weight")))
-            decays.append(float(params.pop("decay")))
+            self.term_weights.append(float(params.pop("weight")))
+            self.term_decays.append(float(params.pop("decay")))
             self.slots.append(i)
             self.errors.append((error, params))
-        self.weights, self.decays = weights, decays
         self.widths: tuple[int, ...] | None = None  # error columns of each term, once :meth:`prepare` saw them
         self.weight = self.neg_decay = self.sums = None
 
     def prepare(self, s: SimState, ref: dict, ctx: RewardContext) -> None:
         """Fix the constants for the scene's error widths (its hands, objects): per error column its weight and
-        minus its decay ``(C,)``, and the ``(C, E)`` 0/1 column-to-term sum. Call it eagerly before the terms run
-        under ``torch.compile`` (which then sees fixed tensors); :meth:`__call__` calls it when it was not."""
-        widths = tuple(error(s, ref, ctx, **params).shape[-1] for error, params in self.errors)
-        if widths == self.widths:
-            return
+        minus its decay ``(C,)``, and the ``(C, E)`` 0/1 column-to-term sum, on the errors' device and dtype. Call it
+        eagerly before the terms run under ``torch.compile`` (which then sees fixed tensors); :meth:`__call__` calls
+        it when it was not."""
+        errors = [error(s, ref, ctx, **params) for error, params in self.errors]
+        widths = tuple(e.shape[-1] for e in errors)
+        like = {"dtype": errors[0].dtype, "device": errors[0].device}
         term = [j for j, w in enumerate(widths) for _ in range(w)]
-        self.weight = torch.tensor([self.weights[j] for j in term], dtype=TERM_DTYPE)
-        self.neg_decay = torch.tensor([-self.decays[j] for j in term], dtype=TERM_DTYPE)
-        self.sums = torch.tensor([[float(j == k) for k in range(len(widths))] for j in term], dtype=TERM_DTYPE)
+        self.weight = torch.tensor([self.term_weights[j] for j in term], **like)
+        self.neg_decay = torch.tensor([-self.term_decays[j] for j in term], **like)
+        self.sums = torch.tensor([[float(j == k) for k in range(len(widths))] for j in term], **like)
         self.widths = widths
 
     def __call__(self, s: SimState, ref: dict, ctx: RewardContext) -> torch.Tensor:
@@ -84,7 +85,7 @@ class ExpRewards:
         if self.widths is None:
             self.prepare(s, ref, ctx)
         flat = torch.cat([error(s, ref, ctx, **params) for error, params in self.errors], -1)  # (N, C)
-        return (torch.exp(flat * self.neg_decay.to(flat)) * self.weight.to(flat)) @ self.sums.to(flat)
+        return (torch.exp(flat * self.neg_decay) * self.weight) @ self.sums
 
 
 def reward_terms(task: Task, s: SimState, ref: dict, ctx: RewardContext, exp: ExpRewards | None = None) -> torch.Tensor:
