@@ -39,6 +39,7 @@ from maniptrans.eval.metrics import score
 from maniptrans.eval.rollout import record_rollouts
 from maniptrans.geometry import quat_angle
 from maniptrans.retarget import retarget_sequence
+from maniptrans.rl.loading import load_policy
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -84,8 +85,6 @@ def main() -> None:
     names = [n for n in args.only.split(",") if n] or sorted(seqs)
     if missing := [n for n in names if n not in seqs]:
         raise SystemExit(f"--only: no clips {missing} in {args.clips}; it has {sorted(seqs)}")
-    from maniptrans.rl.loading import load_policy
-
     methods = {
         "retarget PD": lambda side: RetargetOnlyPolicy,
         "imitator": lambda side: lambda env: load_policy(imitators / f"imitator_{side}.pt", env),

@@ -1,24 +1,17 @@
 """benchmarks/free_tracking.py: a hand tracked alone (its object removed), scored against the retargeted pose."""
 
-import importlib.util
-from pathlib import Path
-
 import pytest
 
 from maniptrans.embodiments import load_embodiment
 from maniptrans.eval.baselines import RetargetOnlyPolicy
 from maniptrans.retarget import retarget_sequence
+from tests.benchmark_scripts import load_benchmark
 from tests.sequences import fk_sequence
-
-SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "free_tracking.py"
 
 
 @pytest.fixture(scope="module")
 def free_tracking():
-    spec = importlib.util.spec_from_file_location("free_tracking", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_benchmark("free_tracking")
 
 
 def test_a_pd_replay_of_a_reachable_motion_stays_on_the_retargeted_pose(free_tracking):

@@ -1,20 +1,16 @@
 """The transfer suite's table over several seeds: every (sequence, seed) run counts, Retarget-Only once per clip."""
 
-import importlib.util
 import json
 from pathlib import Path
 
 import pytest
 
-SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "transfer_suite.py"
+from tests.benchmark_scripts import load_benchmark
 
 
 @pytest.fixture(scope="module")
 def suite():
-    spec = importlib.util.spec_from_file_location("transfer_suite", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_benchmark("transfer_suite")
 
 
 def _episode(method: str, success: bool, bimanual: bool, frame: int | None = None) -> dict:
