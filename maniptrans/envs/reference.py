@@ -197,10 +197,17 @@ class ReferenceBank:
     def lookup(self, seq: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
         """``(N, D)`` packed reference rows (``TERM_DTYPE``) at frames ``t`` ``(N,)`` of sequences ``seq`` ``(N,)``
         (clamped to each length); :meth:`unpack` names them."""
+        return self.table().index_select(0, self.row_ids(seq, t))
+
+    def row_ids(self, seq: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
+        """``(N,)`` the rows of :meth:`table` at frames ``t`` of sequences ``seq`` (clamped to each length)."""
+        return seq * self.wrist_pos.shape[1] + torch.minimum(t, self.length[seq] - 1)
+
+    def table(self) -> torch.Tensor:
+        """``(S T, D)`` the packed reference of every frame of every sequence (padded to the longest)."""
         if self._table is None:
             self._build_table()
-        t = torch.minimum(t, self.length[seq] - 1)
-        return self._table.index_select(0, seq * self.wrist_pos.shape[1] + t)
+        return self._table
 
     def unpack(self, rows: torch.Tensor) -> dict[str, torch.Tensor]:
         """Views ``{field: (N, ...)}`` of packed rows ``(N, D)`` from :meth:`lookup`."""

@@ -26,7 +26,7 @@ from maniptrans.envs.errors import (
 )
 from maniptrans.envs.observations import ObsContext
 from maniptrans.envs.rewards import RewardContext
-from maniptrans.envs.state import TERM_DTYPE, SimState
+from maniptrans.envs.state import CONSTANT_FIELDS, TERM_DTYPE, SimState
 from maniptrans.envs.tasks import Task
 from maniptrans.envs.terminations import TerminationContext
 
@@ -157,6 +157,8 @@ class StepTerms:
         self.obs_ctx, self.has_objects, self.has_articulation = obs_ctx, has_objects, has_articulation
         self.exp_rewards = ExpRewards(task)
         self._run = torch.compile(self.compute, dynamic=False) if compile else self.compute
+        # the reset envs' rows: their number changes from call to call, so compiled with a symbolic batch size
+        self._run_reset = torch.compile(self.compute_reset) if compile else self.compute_reset
         self._compiled = compile
 
     def compute(
@@ -200,6 +202,46 @@ class StepTerms:
         observations = tuple(observation_groups(self.task, s, next_ref, ctx))
         errors = tracking_errors(s, ref, self.has_objects, self.has_articulation)
         return terms, failures, observations, no_contact, errors
+
+    def compute_reset(
+        self, fields: tuple[torch.Tensor | None, ...], ref_rows: torch.Tensor, next_rows: torch.Tensor, gravity
+    ) -> tuple[tuple[torch.Tensor, ...], torch.Tensor]:
+        """The terms of envs just reset: their observation groups and tracking errors (no rewards or terminations).
+
+        Args:
+            fields: the reset envs' :class:`SimState` fields in :data:`STATE_FIELDS` order (``K`` rows).
+            ref_rows: ``(K, D)`` packed reference at their start frames.
+            next_rows: ``(K, D)`` packed reference at the frames after (what the observation shows).
+            gravity: ``(K,)`` gravity magnitude per env (m/s^2).
+
+        Returns:
+            The observation groups ``(K, D_g)`` float32 in the task's order and the errors ``(K, 4)`` (see
+            :func:`tracking_errors`).
+        """
+        s = SimState(**dict(zip(STATE_FIELDS, fields, strict=True)))
+        ref, next_ref = self.unpack(ref_rows), self.unpack(next_rows)
+        ctx = dataclasses.replace(self.obs_ctx, gravity=gravity)
+        observations = tuple(observation_groups(self.task, s, next_ref, ctx))
+        return observations, tracking_errors(s, ref, self.has_objects, self.has_articulation)
+
+    def reset_terms(self, state: SimState, ref_rows, next_rows, gravity):
+        """:meth:`compute_reset` on ``state`` (compiled when asked, for any number of rows from 2: the batch size is
+        marked dynamic, so that one graph serves them all; eager for one row and where compiling fails)."""
+        fields = tuple(getattr(state, k) for k in STATE_FIELDS)
+        args = (fields, ref_rows, next_rows, gravity)
+        if self._run_reset == self.compute_reset or len(ref_rows) < 2:
+            return self.compute_reset(*args)
+        for k, x in zip(STATE_FIELDS, fields, strict=True):
+            if x is not None and k not in CONSTANT_FIELDS:
+                torch._dynamo.mark_dynamic(x, 0)
+        for x in (ref_rows, next_rows, gravity):
+            torch._dynamo.mark_dynamic(x, 0)
+        try:
+            return self._run_reset(*args)
+        except Exception as e:  # noqa: BLE001 - as in __call__
+            log.warning("torch.compile of the reset terms failed (%s: %s); running them eagerly", type(e).__name__, e)
+            self._run_reset = self.compute_reset
+            return self._run_reset(*args)
 
     def __call__(self, state: SimState, ref_rows, next_rows, no_contact, gravity, scale: float):
         """:meth:`compute` on ``state`` (compiled when asked; eager where compiling fails)."""

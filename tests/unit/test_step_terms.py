@@ -139,3 +139,25 @@ def test_an_exp_term_keeps_its_parameters_checked():
     assert term.keywords == {"weight": 1.0, "decay": 1.0, "near": 0.03, "width": 0.01}
     with pytest.raises(ValueError, match="gain"):
         build_term({**entry, "near": 0.03, "width": 0.01, "gain": 2.0}, ("state", "ref", "ctx"), "rewards.contact")
+
+
+def test_the_compiled_reset_terms_equal_the_eager_ones_with_one_graph_for_any_row_count():
+    """The reset envs' observations and errors (a different number of rows each step) compile once, with a
+    symbolic row count, and give the eager values."""
+    from torch._dynamo.utils import counters
+
+    torch._dynamo.reset()
+    counters.clear()
+    env = moving_env(compile=True)
+    compiled_before = counters["stats"]["unique_graphs"]
+    for ids in (torch.tensor([0, 2]), torch.tensor([1, 2, 3]), torch.arange(4)):
+        state = env.state.rows(ids)
+        ref_rows, next_rows = env.bank.lookup(env.seq[ids], env.t[ids]), env.next_reference_rows(ids)
+        got = env.step_terms.reset_terms(state, ref_rows, next_rows, env.obs_ctx.gravity[ids])
+        fields = tuple(getattr(state, k) for k in STATE_FIELDS)
+        want = env.step_terms.compute_reset(fields, ref_rows, next_rows, env.obs_ctx.gravity[ids])
+        for a, b in zip([*got[0], got[1]], [*want[0], want[1]], strict=True):
+            assert a.shape[0] == len(ids)
+            torch.testing.assert_close(a, b, atol=1e-5, rtol=1e-4)
+    assert env.step_terms._run_reset != env.step_terms.compute_reset, "compiling the reset terms fell back to eager"
+    assert counters["stats"]["unique_graphs"] - compiled_before == 1  # one graph for 2, 3 and 4 rows
