@@ -40,7 +40,26 @@ from maniptrans.sim.scene import build_scene
 
 #: the info a partial reset returns; the rest of its outputs are zero in the reset rows (see ``_output``)
 RESET_INFO_KEYS = ("frame", "sequence", "joint_error", "tip_error", "object_pos_error", "object_rot_error")
+#: the most float64 values of the table of noiseless start states (qpos and qvel of every reference frame: 128 MB)
+START_TABLE_MAX = 2**24
 GROUP_ORDER = ("thumb_tip", "index_tip", "middle_tip", "ring_tip", "pinky_tip", "level_1", "level_2")
+
+
+def _merged_rows(root: TensorDictBase, rows: TensorDictBase | None, ids: torch.Tensor) -> TensorDict:
+    """A copy of ``root`` ``(N,)`` with rows ``ids`` replaced: by the entries of ``rows`` ``(K,)`` where it has them,
+    else by zeros. Built leaf by leaf without validation (``TensorDict._new_unsafe``, as TorchRL builds its own): the
+    shapes are the env's own; 0.4 ms against 0.6 ms through ``TensorDict.apply`` for the 41 entries of the bimanual
+    residual task."""
+    out = {}
+    for key, value in root.items():
+        fresh = None if rows is None else rows.get(key, None)
+        if isinstance(value, TensorDictBase):
+            out[key] = _merged_rows(value, fresh, ids)
+        elif fresh is None:
+            out[key] = value.index_fill(0, ids, 0)
+        else:
+            out[key] = value.index_copy(0, ids, fresh.to(value.dtype))
+    return TensorDict._new_unsafe(out, batch_size=root.batch_size, device=root.device)
 
 
 class TrackingEnv(EnvBase):
@@ -202,6 +221,8 @@ class TrackingEnv(EnvBase):
         # (N,) outputs into which a partial reset writes the rows of its envs: TorchRL takes only those rows
         self._reset_buffer: TensorDict | None = None
         self._next_cache: torch.Tensor | None = None  # (N, D) packed reference at each env's next frame
+        #: (qpos, qvel, joint targets) of every reference frame without noise, made at the first reset needing it
+        self._start_table: tuple[torch.Tensor, ...] | None = None
         self._next_key = torch.zeros(N, dtype=torch.long)  # its (sequence, frame), as seq * stride + frame
         self._key_stride = int(self.bank.length.max()) + 2
         self.starts = StartFrames(
@@ -300,14 +321,52 @@ class TrackingEnv(EnvBase):
             self.seq[ids] = ids % self.bank.num_sequences
             self.t[ids] = 0
         self.steps[ids] = 0
-        s, t = self.seq[ids], self.t[ids]
+        rows = self.bank.row_ids(self.seq[ids], self.t[ids])  # the reference frames the episodes start at
+        start = self.bank.unpack(self.bank.table().index_select(0, rows))
+        noise = self.cfg.training and self.task.init_noise
+        m = self.scene.model
+        if noise or len(self.bank.table()) * (m.nq + m.nv) > START_TABLE_MAX:
+            qpos, qvel, q = self._start_states(start, noise)
+        else:  # the same states every time: looked up in a table of them (4 ops instead of 20)
+            if self._start_table is None:
+                self._start_table = self._start_states(self.bank.unpack(self.bank.table()), noise=False)
+            qpos, qvel, q = (x.index_select(0, rows) for x in self._start_table)
+        self.joint_target[ids] = q
+        self.wrist_cmd[ids] = 0.0
+        self.no_contact[ids] = 0
+        self.backend.reset(ids, qpos, qvel)
+        self._write_ctrl(ids)
+        self.needs_reset[ids] = False
+        # read the reset envs only; their body-point velocities start at the reference ones
+        r = self.reader
+        new = r.read(self.backend, None, ids)
+        new.points_vel = start["points_vel"].clone()
+        if self.state is None or len(ids) == self.cfg.num_envs:
+            self.state = new if len(ids) == self.cfg.num_envs else r.read(self.backend, None)
+            self.prev_points = self.state.points.clone()
+        else:
+            self.state.set_rows(ids, new)
+            self.prev_points[ids] = new.points
+        return new
+
+    def _start_states(self, start: dict[str, torch.Tensor], noise: bool) -> tuple[torch.Tensor, ...]:
+        """Reference state initialisation's simulator states for the reference frames ``start`` (``K`` rows).
+
+        Args:
+            start: unpacked reference rows (:meth:`ReferenceBank.unpack`) of the frames the episodes start at.
+            noise: add the imitator's wrist and joint noise (``env.init_noise_*``; from :attr:`generator`).
+
+        Returns:
+            ``qpos`` ``(K, nq)`` and ``qvel`` ``(K, nv)`` (float64) and the joint targets ``q`` ``(K, H, n)`` (the
+            retargeted joints, within their limits).
+        """
+        g, K = self.generator, len(start["q"])
         m = self.scene.model
         qpos = torch.as_tensor(m.qpos0).expand(K, -1).clone()
         qvel = torch.zeros(K, m.nv, dtype=torch.float64)
-        start = self.bank.unpack(self.bank.lookup(s, t))  # the reference frame the episodes start at
         root_pos, root_quat = start["init_root_pos"].double(), start["init_root_quat"].double()
         q = start["q"].double()
-        if self.cfg.training and self.task.init_noise:
+        if noise:
             root_pos = root_pos + self.cfg.init_noise_pos * torch.randn(
                 root_pos.shape, generator=g, dtype=root_pos.dtype
             )
@@ -333,22 +392,7 @@ class TrackingEnv(EnvBase):
         if self.num_articulated:
             qpos[:, r.art_qpos] = start["art_q"].double()
             qvel[:, r.art_dof] = start["art_dq"].double()
-        self.joint_target[ids] = q
-        self.wrist_cmd[ids] = 0.0
-        self.no_contact[ids] = 0
-        self.backend.reset(ids, qpos, qvel)
-        self._write_ctrl(ids)
-        self.needs_reset[ids] = False
-        # read the reset envs only; their body-point velocities start at the reference ones
-        new = r.read(self.backend, None, ids)
-        new.points_vel = start["points_vel"].clone()
-        if self.state is None or len(ids) == self.cfg.num_envs:
-            self.state = new if len(ids) == self.cfg.num_envs else r.read(self.backend, None)
-            self.prev_points = self.state.points.clone()
-        else:
-            self.state.set_rows(ids, new)
-            self.prev_points[ids] = new.points
-        return new
+        return qpos, qvel, q
 
     def _write_ctrl(self, ids: torch.Tensor | None = None) -> None:
         r, ctrl = self.reader, self.backend.ctrl
@@ -376,8 +420,7 @@ class TrackingEnv(EnvBase):
             # TorchRL's EnvBase.reset keeps the other envs' values from its input (or zeros without them), so only
             # the reset rows are written, into a buffer of ours; its other rows are stale
             if len(ids):
-                obs = self._observations(ids, new)
-                self._reset_buffer[ids] = self._reset_output(obs, ids, new)
+                self._reset_buffer[ids] = self._reset_rows(ids, new)
             out = self._reset_buffer
         false = torch.zeros(self.cfg.num_envs, 1, dtype=torch.bool)
         out.update({"done": false, "terminated": false.clone(), "truncated": false.clone()})
@@ -406,12 +449,7 @@ class TrackingEnv(EnvBase):
         if len(ids) == 0:
             return tensordict
         new = self._reset_envs(ids)
-        rows = self._reset_output(self._observations(ids, new), ids, new)
-
-        def merge(value: torch.Tensor, fresh: torch.Tensor | None) -> torch.Tensor:
-            return value.index_fill(0, ids, 0) if fresh is None else value.index_copy(0, ids, fresh.to(value.dtype))
-
-        return tensordict.apply(merge, rows, default=None)  # a new root of new tensors, the input untouched
+        return _merged_rows(tensordict, self._reset_rows(ids, new), ids)  # new tensors, the input untouched
 
     # ------------------------------------------------------------------ step
     def _apply_action(self, action: torch.Tensor) -> None:
@@ -511,17 +549,24 @@ class TrackingEnv(EnvBase):
         """Names of the reward terms, in the order of the columns of the step's terms."""
         return self.task.reward_names(self.reward_ctx.group_names)
 
-    def _observations(self, ids: torch.Tensor | None = None, state: SimState | None = None) -> dict[str, torch.Tensor]:
-        """Observation groups of every env, or of envs ``ids`` only (whose state is ``state`` when given)."""
-        if ids is None:
-            state, ctx = self.state, self.obs_ctx
-        else:
-            state = state if state is not None else self.state.rows(ids)
-            ctx = dataclasses.replace(self.obs_ctx, gravity=self.obs_ctx.gravity[ids])
+    def _observations(self) -> dict[str, torch.Tensor]:
+        """Observation groups of every env (a reset of some envs: :meth:`_reset_rows`)."""
+        next_rows = self.next_reference_rows()
+        self._keep_next_rows(next_rows)
+        ref = self.bank.unpack(next_rows)
+        return dict(
+            zip(self.task.observations, observation_groups(self.task, self.state, ref, self.obs_ctx), strict=True)
+        )
+
+    def _reset_rows(self, ids: torch.Tensor, state: SimState) -> TensorDict:
+        """The outputs of envs ``ids`` just reset (state ``state``, ``K`` rows): their observations and the entries
+        of :data:`RESET_INFO_KEYS`, from one call of the step terms' reset function (compiled with ``env.compile``)."""
         next_rows = self.next_reference_rows(ids)
         self._keep_next_rows(next_rows, ids)
-        ref = self.bank.unpack(next_rows)
-        return dict(zip(self.task.observations, observation_groups(self.task, state, ref, ctx), strict=True))
+        ref_rows = self.bank.lookup(self.seq[ids], self.t[ids])
+        groups, errors = self.step_terms.reset_terms(state, ref_rows, next_rows, self.obs_ctx.gravity[ids])
+        obs = dict(zip(self.task.observations, groups, strict=True))
+        return self._reset_output(obs, ids, state, errors)
 
     def _info(
         self,
@@ -571,10 +616,13 @@ class TrackingEnv(EnvBase):
             batch_size=[N],
         )
 
-    def _reset_output(self, obs, ids: torch.Tensor | None = None, state: SimState | None = None) -> TensorDict:
+    def _reset_output(
+        self, obs, ids: torch.Tensor | None = None, state: SimState | None = None, errors: torch.Tensor | None = None
+    ) -> TensorDict:
         """The outputs right after a reset: of every env (reward terms and flags zero), or of the reset envs ``ids``
         only (in ``state``) with just the entries that are not zero then (:data:`RESET_INFO_KEYS`): TorchRL's reset
-        fills the missing keys with zeros in the reset rows, and a partial reset is cheaper by as many entries."""
+        fills the missing keys with zeros in the reset rows, and a partial reset is cheaper by as many entries. The
+        tracking errors ``(K, 4)`` are computed at the current frame unless given as ``errors``."""
         if ids is None:
             N = self.cfg.num_envs
             info = self._info(slice(None), self.state)
@@ -588,7 +636,7 @@ class TrackingEnv(EnvBase):
                 batch_size=[N],
             )
         N = len(ids)
-        info = self._info(ids, state if state is not None else self.state.rows(ids))
+        info = self._info(ids, state if state is not None else self.state.rows(ids), errors)
         info = {k: info[k] for k in RESET_INFO_KEYS + ("articulation_error",) * bool(self.num_articulated)}
         return TensorDict(
             {"observation": TensorDict(obs, batch_size=[N]), "info": TensorDict(info, batch_size=[N])}, batch_size=[N]

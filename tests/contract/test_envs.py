@@ -146,3 +146,19 @@ def test_maybe_reset_matches_torchrl_and_leaves_the_step_output_alone():
         for key in next_a.keys(True, True):
             assert torch.equal(step_a["next", key], next_a[key]), key
     assert resets > 0
+
+
+def test_noiseless_start_states_come_from_their_table_unchanged():
+    """The residual's resets look their start states up in a table made once; they are the states built directly
+    from the same reference frames, bit for bit (and the imitator's noisy starts are still drawn per reset)."""
+    env = make_env("inspire", ("right", "left"), "residual", num_envs=6)
+    env.reset()
+    assert env._start_table is not None
+    seq, t = torch.zeros(5, dtype=torch.long), torch.tensor([0, 3, 7, 20, 29])
+    rows = env.bank.row_ids(seq, t)
+    direct = env._start_states(env.bank.unpack(env.bank.lookup(seq, t)), noise=False)
+    for tabled, built in zip(env._start_table, direct, strict=True):
+        assert torch.equal(tabled[rows], built)
+    noisy = make_env("inspire", ("right",), "imitator", num_envs=4)
+    noisy.reset()
+    assert noisy._start_table is None
