@@ -134,10 +134,12 @@ class PPO:
         #: the loss actor's inputs: the observations, and what the acting actor stored for it
         self.actor_keys = [*self.obs_keys, *(k for k in self.loss_actor.in_keys if k not in self.obs_keys)]
         self.loss = loss_factory(actor_network=self.loss_actor, critic_network=critic)
-        value_module = TensorDictModule(
+        self.value_module = TensorDictModule(
             DenormalizedValue(critic_net, value_norm), in_keys=critic.in_keys, out_keys=["state_value"]
         )
-        self.advantage = advantage_factory(value_network=value_module)
+        self.advantage = advantage_factory(value_network=self.value_module)
+        #: the same estimator reading the values :meth:`_set_values` wrote (a trajectory batch, time last)
+        self.advantage_of_values = advantage_factory(value_network=None)
         params = params if params is not None else [p for p in self.loss.parameters() if p.requires_grad]
         self.params = list({id(p): p for p in params}.values())
         self.state = PPOState(lr=cfg.lr)
@@ -170,12 +172,37 @@ class PPO:
         The observation statistics are updated after the update (:meth:`update`), so that the policy is
         optimised with the same input normalisation it collected the batch with.
         """
-        self.advantage(batch)
+        if batch.ndim == 2 and batch.names[-1] == "time":  # (envs, time), as the collectors give: _set_values
+            self._set_values(batch)
+            self.advantage_of_values(batch)
+        else:
+            self.advantage(batch)
         target = batch.get("value_target")
         self.value_norm.update(target)
         batch.set("value_target", self.value_norm(target))
         batch.set("state_value", self.value_norm(batch.get("state_value")))
         return batch
+
+    def _set_values(self, batch: TensorDictBase) -> None:
+        """Write ``state_value`` and ``("next", "state_value")`` ``(N, T, 1)`` (reward units) into a trajectory
+        batch ``(N, T)``: the values the estimator would compute from the root and the next observations, with one
+        critic pass over the roots and one over the few next observations that are not the following step's root.
+
+        Within an env's row, step ``t + 1``'s root observation is step ``t``'s next one unless the episode ended at
+        ``t`` (the env reset): so the next value is the following step's value except where ``("next", "done")``
+        and at the last step, where the critic runs on the next observation itself. The same values as the
+        estimator's two passes over ``2 N T`` rows (``tests/unit/test_ppo_values.py``), for about half the work.
+        """
+        keys = self.value_module.in_keys
+        N, T = batch.shape
+        value = self.value_module(batch.select(*keys).reshape(-1)).get("state_value").reshape(N, T, -1)
+        next_value = torch.empty_like(value)
+        next_value[:, :-1] = value[:, 1:]
+        cut = batch.get(("next", "done")).reshape(N, T).clone()
+        cut[:, -1] = True
+        next_value[cut] = self.value_module(batch.get("next").select(*keys)[cut]).get("state_value")
+        batch.set("state_value", value)
+        batch.set(("next", "state_value"), next_value)
 
     def update(self, batch: TensorDictBase, lagged: bool = False) -> dict[str, float]:
         """Epochs of minibatch updates on a prepared batch ``(N, T)``; returns mean losses and the KL.

@@ -433,6 +433,22 @@ class TrainingRun:
     eval_env_factory: Callable[[], TrackingEnv] | None = None
 
 
+def build_ppo(policy: Policy, algo_cfg) -> PPO:
+    """The PPO learner of ``policy`` with ``algo_cfg``'s TorchRL loss and advantage estimator (Hydra nodes)."""
+    return PPO(
+        policy.actor,
+        policy.critic,
+        policy.critic_net,
+        policy.obs_norm,
+        policy.value_norm,
+        hydra.utils.instantiate(algo_cfg.loss),
+        hydra.utils.instantiate(algo_cfg.advantage),
+        algo_cfg,
+        obs_keys(policy.groups),
+        loss_actor=policy.loss_actor,
+    )
+
+
 def train(run: TrainingRun) -> dict[str, Any]:
     """Train with PPO until ``run.stage.total_frames`` or the early stop; returns a summary (``result.json``)."""
     env, policy, algo_cfg, collector_cfg, logger_cfg = run.env, run.policy, run.algo, run.collector, run.logger
@@ -445,20 +461,7 @@ def train(run: TrainingRun) -> dict[str, Any]:
     )
     ckpt_dir = Path(stage_cfg.checkpoint_dir)
     ckpt_dir = ckpt_dir if ckpt_dir.is_absolute() else run_dir / ckpt_dir
-    loss_factory = hydra.utils.instantiate(algo_cfg.loss)
-    adv_factory = hydra.utils.instantiate(algo_cfg.advantage)
-    ppo = PPO(
-        policy.actor,
-        policy.critic,
-        policy.critic_net,
-        policy.obs_norm,
-        policy.value_norm,
-        loss_factory,
-        adv_factory,
-        algo_cfg,
-        obs_keys(policy.groups),
-        loss_actor=policy.loss_actor,
-    )
+    ppo = build_ppo(policy, algo_cfg)
     if stage_cfg.resume and (found := readable_checkpoint(ckpt_dir)) is not None:
         latest, ck = found
         policy.actor_net.load_state_dict(ck["actor_net"])
