@@ -275,6 +275,21 @@ def _default_groups() -> dict[str, RewardGroupConfig]:
 
 
 @dataclass
+class HandWristConfig:
+    """A hand's own wrist gears, as accelerations (used where ``sim.wrist.force_accel``/``torque_accel`` are unset).
+
+    The official gears (``sim.wrist.force_gear``/``torque_gear``: 8.3 N, 0.33 N m) were set for a light hand; the
+    wrist damping scales with each hand's mass, so on a heavier hand they cap its speed and turning rate (Shadow,
+    1.27 kg: 0.33 m/s at a full command, where the Inspire's 0.19 kg reach 2.2 m/s). Set to about the
+    accelerations the Inspire gets from the official gears, they give the hand its agility: force = ``force_accel``
+    x hand mass, torque = ``torque_accel`` x mean rotational inertia about the root (at the mid pose).
+    """
+
+    force_accel: float | None = None  # m/s^2 per unit command (the Inspire's under the official gears: 43.4)
+    torque_accel: float | None = None  # rad/s^2 per unit command (the Inspire's: 235 at its mid pose)
+
+
+@dataclass
 class EmbodimentConfig:
     """A robot hand plugin (``conf/embodiment/<name>.yaml``); see README "Adding a hand".
 
@@ -294,6 +309,7 @@ class EmbodimentConfig:
     reward_groups: dict[str, RewardGroupConfig] = field(default_factory=_default_groups)
     self_collision: bool = False
     actuation: ActuationConfig = field(default_factory=ActuationConfig)
+    wrist: HandWristConfig = field(default_factory=HandWristConfig)
 
 
 # --------------------------------------------------------------------------------------------- sim
@@ -321,7 +337,8 @@ class WristConfig:
     force_gear: float = 500.0 / 60.0  # N per unit command (official: a * dt * 500)
     torque_gear: float = 20.0 / 60.0  # N m per unit command (official: a * dt * 20)
     # when set, the gears scale with each hand instead: force = accel x hand mass, torque = accel x rotational
-    # inertia about the root (m/s^2, rad/s^2), so that one policy setting suits light and heavy hands
+    # inertia about the root (m/s^2, rad/s^2), so that one policy setting suits light and heavy hands; unset, a
+    # hand's own `wrist` (its embodiment YAML, HandWristConfig) applies, and without one the fixed gears
     force_accel: float | None = None
     torque_accel: float | None = None
     linear_damping: float = 20.0  # 1/s, times the hand mass

@@ -45,3 +45,6 @@ fingertips:
   pinky: {body: lftip}
 contact_bodies: [thdistal, ffdistal, mfdistal, rfdistal, lfdistal]
 self_collision: false
+# the official wrist gears (8.3 N, 0.33 N m) move this 1.27 kg hand at most 0.33 m/s (the Inspire: 2.2) and turn it at
+# 20 rad/s^2 (the Inspire: 235): give it about the Inspire's accelerations (README, "Measured departures")
+wrist: {force_accel: 43.4, torque_accel: 217.0}

@@ -393,11 +393,17 @@ def _index_hand(model: mujoco.MjModel, emb: Embodiment, side: str, objects: list
     )
 
 
+def _first_set(*values: float | None) -> float | None:
+    return next((v for v in values if v is not None), None)
+
+
 def _set_gains(scene: Scene, emb: Embodiment, sim: SimConfig) -> None:
     """Set finger PD gains and wrist damping.
 
     Finger gains are explicit, or critically damped at ``pd.frequency`` from each joint's effective inertia
-    at the mid pose; wrist damping is ``wrist.*_damping`` (1/s) times the hand's mass or rotational inertia.
+    at the mid pose; wrist damping is ``wrist.*_damping`` (1/s) times the hand's mass or rotational inertia; the
+    wrist gears are the fixed ``sim.wrist.*_gear`` unless ``sim.wrist`` or the hand's own ``wrist`` gives
+    accelerations (``sim.wrist`` first).
     """
     m = scene.model
     d = mujoco.MjData(m)
@@ -425,9 +431,11 @@ def _set_gains(scene: Scene, emb: Embodiment, sim: SimConfig) -> None:
         m.actuator_biasprm[h.joint_actuators, 2] = -kd
         mass = m.body_subtreemass[h.root_body]
         rot_inertia = np.diag(M)[h.dof_root][3:]
-        if sim.wrist.force_accel is not None:
-            m.actuator_gear[h.wrist_actuators[:3], :3] = np.eye(3) * sim.wrist.force_accel * mass
-        if sim.wrist.torque_accel is not None:
-            m.actuator_gear[h.wrist_actuators[3:], 3:6] = np.eye(3) * sim.wrist.torque_accel * rot_inertia.mean()
+        force_accel = _first_set(sim.wrist.force_accel, emb.cfg.wrist.force_accel)
+        torque_accel = _first_set(sim.wrist.torque_accel, emb.cfg.wrist.torque_accel)
+        if force_accel is not None:
+            m.actuator_gear[h.wrist_actuators[:3], :3] = np.eye(3) * force_accel * mass
+        if torque_accel is not None:
+            m.actuator_gear[h.wrist_actuators[3:], 3:6] = np.eye(3) * torque_accel * rot_inertia.mean()
         m.dof_damping[h.dof_root.start : h.dof_root.start + 3] = sim.wrist.linear_damping * mass
         m.dof_damping[h.dof_root.start + 3 : h.dof_root.stop] = sim.wrist.angular_damping * rot_inertia

@@ -53,6 +53,35 @@ def test_wrist_motors_push_in_the_world_frame():
     assert v[0] > 0.05 and abs(v[1]) < 0.1 * v[0] and abs(v[2]) < 0.1 * v[0]
 
 
+def _wrist_accelerations(scene) -> tuple[float, float]:
+    """(m/s^2, rad/s^2) per unit wrist command: force gear / hand mass, torque gear / mean root inertia (mid pose)."""
+    m, h = scene.model, scene.hands["right"]
+    d = mujoco.MjData(m)
+    d.qpos[h.qpos_joints] = m.jnt_range[[m.dof_jntid[i] for i in h.dof_joints]].mean(axis=1)
+    mujoco.mj_forward(m, d)
+    inertia = np.zeros((m.nv, m.nv))
+    mujoco.mj_fullM(m, d, inertia)
+    rot = np.diag(inertia)[h.dof_root][3:]
+    gear = m.actuator_gear[h.wrist_actuators]
+    return gear[0, 0] / m.body_subtreemass[h.root_body], gear[3, 3] / rot.mean()
+
+
+def test_a_hands_own_wrist_accelerations_replace_the_fixed_gears_unless_sim_sets_them():
+    """Shadow (1.27 kg) gets about the Inspire's wrist accelerations from its YAML; ``sim.wrist`` overrides both."""
+    from maniptrans.config import SimConfig
+
+    inspire = _wrist_accelerations(build_scene(load_embodiment("inspire")))
+    shadow = _wrist_accelerations(build_scene(load_embodiment("shadow")))
+    assert load_embodiment("inspire").cfg.wrist.force_accel is None  # the official fixed gears
+    # 43.4 m/s^2 both; 217 against the Inspire's 235 rad/s^2 (the YAML's value came from the zero pose)
+    assert np.allclose(shadow, inspire, rtol=0.1), (shadow, inspire)
+    assert np.allclose(shadow, (43.4, 217.0))
+    sim = SimConfig()
+    sim.wrist.force_accel, sim.wrist.torque_accel = 10.0, 50.0
+    assert np.allclose(_wrist_accelerations(build_scene(load_embodiment("shadow"), sim=sim)), (10.0, 50.0))
+    assert np.allclose(_wrist_accelerations(build_scene(load_embodiment("inspire"), sim=sim)), (10.0, 50.0))
+
+
 def test_too_many_objects_rejected():
     box = RigidObject.from_mesh("b", make_mesh("box", [0.05, 0.05, 0.05]))
     with pytest.raises(ValueError, match="at most two objects"):
