@@ -229,7 +229,8 @@ def test_retargeting_many_sequences_shows_progress(tmp_path, monkeypatch, capsys
     seqs = [mano_standin(6, seed=s) for s in (1, 2, 3)]
     inits = retargeted_inits(load_embodiment("inspire"), seqs, ["right"], settings)
     err = capsys.readouterr().err
-    assert len(inits) == 3 and "retarget (inspire)" in err and "3/3" in err and "seq" in err
+    # the bar is transient and tqdm skips updates closer than 0.1 s apart: its total shows, the last count may not
+    assert len(inits) == 3 and "retarget (inspire)" in err and "0/3" in err and "seq" in err
 
 
 def _result(keypoint: float, tips: list[float], frames: int = 4) -> RetargetResult:
