@@ -290,6 +290,22 @@ class HandWristConfig:
 
 
 @dataclass
+class HandRetargetConfig:
+    """A hand's own retargeting settings (``retarget:`` in its YAML; null keeps
+    :class:`~maniptrans.retarget.settings.RetargetSettings`' default).
+
+    Human keypoints are joint centres: a pose that fits them can sink a robot finger whose links reach past its
+    fingertip point 1-2 cm into the object, and a PD-tracked hand then shoves the object before the grasp and drags
+    it off after the human lets go. ``clearance_weight`` > 0 keeps the hand's collision shapes out of the objects
+    (``maniptrans.retarget.clearance``; a departure from the paper's keypoint-only fit).
+    """
+
+    clearance_weight: float | None = None  # 0: off (the paper)
+    clearance_free_depth: float | None = None  # m a collision shape may reach into a resting object (default 2 mm)
+    clearance_held_depth: float | None = None  # m it may reach into a held one (the grip; default 15 mm)
+
+
+@dataclass
 class EmbodimentConfig:
     """A robot hand plugin (``conf/embodiment/<name>.yaml``); see README "Adding a hand".
 
@@ -310,6 +326,7 @@ class EmbodimentConfig:
     self_collision: bool = False
     actuation: ActuationConfig = field(default_factory=ActuationConfig)
     wrist: HandWristConfig = field(default_factory=HandWristConfig)
+    retarget: HandRetargetConfig = field(default_factory=HandRetargetConfig)
 
 
 # --------------------------------------------------------------------------------------------- sim

@@ -36,8 +36,10 @@ def cache_key(
     wrist_pos: torch.Tensor,
     wrist_quat: torch.Tensor,
     settings: RetargetSettings,
+    extra: bytes = b"",
 ) -> str:
-    """SHA-256 (hex) of the hand arrays, the embodiment (config + URDF) and the settings.
+    """SHA-256 (hex) of the hand arrays, the embodiment (config + URDF), the settings and ``extra`` (the object
+    clearance term's digest, when there is one).
 
     Args:
         hand: the robot hand.
@@ -45,6 +47,7 @@ def cache_key(
         wrist_pos: ``(T, 3)`` human wrist position (m).
         wrist_quat: ``(T, 4)`` human wrist orientation (wxyz).
         settings: optimiser settings.
+        extra: more bytes to hash (empty: none, the key of earlier releases).
 
     """
     h = hashlib.sha256(CACHE_VERSION.encode())
@@ -54,6 +57,7 @@ def cache_key(
         _array_bytes(wrist_quat),
         embodiment_fingerprint(hand),
         json.dumps(settings.to_dict(), sort_keys=True).encode(),
+        *([extra] if extra else []),
     ):
         h.update(hashlib.sha256(part).digest())
     return h.hexdigest()

@@ -10,7 +10,8 @@ Both deltas live in the initial root frame, so they carry over from one frame to
 between a human wrist and a robot root changes slowly). The objective (REFERENCE.md section 8) is
 
     sum_t [ sum_p w_p |x_p(q_t, R_t, p_t) - y_{k(p), t}|^2 / sum_p w_p ]  (cm^2)
-      + smoothness * sum_t |theta_t - theta_{t-1}|^2 + regularization * sum_t |theta_t - theta_t^init|^2,
+      + smoothness * sum_t |theta_t - theta_{t-1}|^2 + regularization * sum_t |theta_t - theta_t^init|^2
+      [+ the object clearance term of :mod:`maniptrans.retarget.clearance`, when given],
 
 with ``x_p`` the body points of the keypoint map, ``y_k`` the human keypoints, ``w_p`` the weight of the point's
 keypoint, ``theta = (q, r, d / position_scale)`` and ``theta^init`` the pass's starting (previous) solution.
@@ -28,6 +29,7 @@ import torch
 from maniptrans.config import FINGERS, KEYPOINT_NAMES
 from maniptrans.embodiments import Hand
 from maniptrans.geometry import matrix_to_quat, quat_to_matrix
+from maniptrans.retarget.clearance import ObjectClearance
 from maniptrans.retarget.result import RetargetResult
 from maniptrans.retarget.settings import RetargetSettings
 
@@ -115,6 +117,7 @@ class KeypointProblem:
         wrist_quat: ``(T, 4)`` human wrist orientation (wxyz, MANO wrist frame).
         settings: optimiser settings.
         device: where the optimisation runs.
+        clearance: the object clearance term (None: keypoints only, as the paper).
 
     Raises:
         ValueError: arrays of the wrong shape.
@@ -129,6 +132,7 @@ class KeypointProblem:
         wrist_quat: torch.Tensor,
         settings: RetargetSettings,
         device: str | torch.device = "cpu",
+        clearance: ObjectClearance | None = None,
     ):
         if joints.ndim != 3 or joints.shape[1:] != (len(KEYPOINT_NAMES), 3) or joints.shape[0] == 0:
             raise ValueError(f"joints must be (T, 21, 3) with T >= 1, got {tuple(joints.shape)}")
@@ -141,8 +145,13 @@ class KeypointProblem:
         dt, dev = settings.torch_dtype, torch.device(device)
         self.hand, self.settings, self.dtype, self.device = hand, settings, dt, dev
         self.joints = scale_about_wrist(joints.to(dev, dt), settings.human_scale)
-        kp, _, _ = hand.keypoint_points
+        kp, links, offsets = hand.keypoint_points
         targets = self.joints[:, kp.to(dev)]  # (T, P, 3)
+        self.clearance = None if clearance is None else clearance.to(dev, dt)
+        if self.clearance is not None:  # the spheres ride along with the keypoint points in one FK pass
+            links = torch.cat([links, self.clearance.spheres.links])
+            offsets = torch.cat([offsets, self.clearance.spheres.offsets.to(offsets.dtype)])
+        self._links, self._offsets, self._num_points = links.to(dev), offsets.to(dev, dt), len(kp)
         valid = torch.isfinite(targets).all(-1)  # a missing (NaN) human keypoint carries no weight
         self.targets = torch.where(valid[..., None], targets, torch.zeros_like(targets))
         w = point_weights(hand, settings).to(dev, dt) * valid
@@ -162,16 +171,26 @@ class KeypointProblem:
         R0, p0 = self.R0[frames], self.p0[frames]
         return R0 @ so3_exp(p.r), p0 + (R0 @ p.d[:, :, None])[..., 0]
 
-    def points(self, p: Params, frames: torch.Tensor) -> torch.Tensor:
-        """World positions ``(B, P, 3)`` of the keypoint-map body points (m)."""
-        local = self.hand.tracked_points(p.q)  # root frame
+    def world_points(self, p: Params, frames: torch.Tensor) -> torch.Tensor:
+        """World positions ``(B, P + S, 3)`` of the keypoint-map body points, then the clearance spheres' centres
+        (m)."""
+        local = self.hand.tree.points(p.q, self._links, self._offsets)  # root frame
         R, pos = self.root_pose(p, frames)
         return local @ R.transpose(-1, -2) + pos[:, None]
 
+    def points(self, p: Params, frames: torch.Tensor) -> torch.Tensor:
+        """World positions ``(B, P, 3)`` of the keypoint-map body points (m)."""
+        return self.world_points(p, frames)[:, : self._num_points]
+
     def data_loss(self, p: Params, frames: torch.Tensor) -> torch.Tensor:
-        """``(B,)`` weighted mean squared distance of the body points to their keypoints (cm^2)."""
-        err = (self.points(p, frames) - self.targets[frames]).square().sum(-1)
-        return _CM2 * (err * self.weights[frames]).sum(-1)
+        """``(B,)`` weighted mean squared distance of the body points to their keypoints (cm^2), plus the
+        clearance term when there is one."""
+        pts = self.world_points(p, frames)
+        err = (pts[:, : self._num_points] - self.targets[frames]).square().sum(-1)
+        loss = _CM2 * (err * self.weights[frames]).sum(-1)
+        if self.clearance is not None:
+            loss = loss + self.clearance.loss(pts[:, self._num_points :], frames)
+        return loss
 
     def clamp_(self, p: Params) -> None:
         """Project the joint angles onto the limits, in place."""
@@ -362,6 +381,7 @@ def retarget_keypoints(
     settings: RetargetSettings | None = None,
     embodiment: str = "",
     device: str | torch.device = "cpu",
+    clearance: ObjectClearance | None = None,
 ) -> RetargetResult:
     """Retarget one hand's keypoint track to the robot hand.
 
@@ -373,6 +393,8 @@ def retarget_keypoints(
         settings: optimiser settings (defaults when None).
         embodiment: embodiment name recorded in the result.
         device: where the optimisation runs (the result is on the CPU).
+        clearance: keep the hand's collision shapes out of the objects (:func:`~maniptrans.retarget.clearance.
+            object_clearance`); None fits the keypoints only.
 
     Returns:
         Root poses, joint angles and the errors left (float32 CPU tensors).
@@ -381,7 +403,7 @@ def retarget_keypoints(
     settings = settings or RetargetSettings()
     start = time.perf_counter()
     with torch.enable_grad():
-        problem = KeypointProblem(hand, joints, wrist_pos, wrist_quat, settings, device)
+        problem = KeypointProblem(hand, joints, wrist_pos, wrist_quat, settings, device, clearance)
         p = solve(problem)
     result = evaluate(problem, p, embodiment)
     result.solve_time = time.perf_counter() - start

@@ -10,6 +10,7 @@ import torch
 from maniptrans.data.schema import HandTrajectory, Sequence
 from maniptrans.embodiments import Embodiment, Hand, load_embodiment
 from maniptrans.retarget.cache import cache_key, cache_path
+from maniptrans.retarget.clearance import ObjectClearance, object_clearance
 from maniptrans.retarget.ik import retarget_keypoints
 from maniptrans.retarget.result import RetargetResult
 from maniptrans.retarget.settings import RetargetSettings
@@ -27,6 +28,7 @@ def retarget_hand(
     cache: bool = True,
     cache_root: str | Path | None = None,
     device: str | torch.device = "cpu",
+    clearance: ObjectClearance | None = None,
 ) -> RetargetResult:
     """Retarget one hand trajectory, reading and writing the disk cache.
 
@@ -39,6 +41,7 @@ def retarget_hand(
         cache: look up and store the result under ``cache_root``.
         cache_root: cache folder (default ``cache_dir() / "retarget"``).
         device: where the optimisation runs (not part of the cache key).
+        clearance: the object clearance term (part of the cache key); None fits the keypoints only.
 
     Returns:
         The result; ``from_cache`` tells whether it was loaded.
@@ -47,8 +50,8 @@ def retarget_hand(
     settings = settings or RetargetSettings()
     joints, wrist_pos, wrist_quat = traj.joints, traj.wrist_pos, traj.wrist_quat
     if not cache:
-        return retarget_keypoints(hand, joints, wrist_pos, wrist_quat, settings, embodiment, device)
-    key = cache_key(hand, joints, wrist_pos, wrist_quat, settings)
+        return retarget_keypoints(hand, joints, wrist_pos, wrist_quat, settings, embodiment, device, clearance)
+    key = cache_key(hand, joints, wrist_pos, wrist_quat, settings, clearance.digest() if clearance else b"")
     path = cache_path(key, sequence, embodiment or hand.cfg.name, hand.side, cache_root)
     if path.exists():
         try:
@@ -58,7 +61,7 @@ def retarget_hand(
                 return result
         except ValueError as e:
             _log.warning("ignoring unreadable retarget cache file (recomputing it): %s", e)
-    result = retarget_keypoints(hand, joints, wrist_pos, wrist_quat, settings, embodiment, device)
+    result = retarget_keypoints(hand, joints, wrist_pos, wrist_quat, settings, embodiment, device, clearance)
     _check_finite(result, sequence, hand.side)
     result.cache_key = key
     result.save(path)
@@ -96,7 +99,8 @@ def retarget_sequence(
     Args:
         seq: the human sequence (one or two hands).
         embodiment: an :class:`~maniptrans.embodiments.Embodiment` or a registered name.
-        settings: optimiser settings (defaults when None).
+        settings: optimiser settings (None: the defaults with the embodiment's ``retarget`` entries, e.g. its
+            object clearance).
         sides: the hands to retarget (default: all of the sequence's).
         cache: use the disk cache (see :func:`retarget_hand`).
         cache_root: cache folder (default ``cache_dir() / "retarget"``).
@@ -114,6 +118,8 @@ def retarget_sequence(
     missing = [s for s in sides if s not in seq.sides]
     if missing:
         raise KeyError(f"sequence '{seq.name}' has no {missing} hand (it has {seq.sides})")
+    if settings is None:
+        settings = embodiment_settings(emb)
     return {
         side: retarget_hand(
             emb.hand(side),
@@ -124,6 +130,13 @@ def retarget_sequence(
             cache=cache,
             cache_root=cache_root,
             device=device,
+            clearance=object_clearance(emb.hand(side), seq, settings),
         )
         for side in sides
     }
+
+
+def embodiment_settings(emb: Embodiment) -> RetargetSettings:
+    """The default settings with the embodiment's own ``retarget`` entries (its YAML's ``retarget:`` block)."""
+    own = emb.cfg.get("retarget") or {}
+    return RetargetSettings(**{k: v for k, v in dict(own).items() if v is not None})

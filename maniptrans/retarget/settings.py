@@ -44,6 +44,12 @@ class RetargetSettings:
         human_scale: scale the human keypoints about the wrist keypoint before fitting (1.0 = off, as the paper;
             errors are then reported against the scaled keypoints).
         dtype: ``"float64"`` or ``"float32"``.
+        clearance_weight: weight of the object clearance term (:mod:`maniptrans.retarget.clearance`; 0: off, the
+            paper's keypoint-only fit), relative to the weighted mean squared keypoint error (cm^2).
+        clearance_free_depth: how deep (m) the hand's collision shapes may reach into an object that rests.
+        clearance_held_depth: how deep (m) they may reach into an object held off its support (the grip).
+        clearance_lead: s of the ramp from the free to the held depth before each lift-off.
+        clearance_lag: s of the ramp back after each touchdown.
     """
 
     # a quarter of the earlier 150/400/150 steps: 4.0-4.3x faster for +0.05-0.07 cm mean fingertip error (Inspire,
@@ -66,6 +72,11 @@ class RetargetSettings:
     warm_start: bool = True
     human_scale: float = 1.0
     dtype: str = "float32"
+    clearance_weight: float = 0.0
+    clearance_free_depth: float = 0.002
+    clearance_held_depth: float = 0.015
+    clearance_lead: float = 0.25
+    clearance_lag: float = 0.1
 
     def __post_init__(self) -> None:
         """Validate eagerly.
@@ -83,7 +94,17 @@ class RetargetSettings:
         for name in ("lr", "lr_position", "lr_final_ratio", "position_scale", "human_scale"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"RetargetSettings.{name} must be > 0, got {getattr(self, name)}")
-        for name in ("smoothness", "regularization", "other_weight", "rescue_fraction"):
+        for name in (
+            "smoothness",
+            "regularization",
+            "other_weight",
+            "rescue_fraction",
+            "clearance_weight",
+            "clearance_free_depth",
+            "clearance_held_depth",
+            "clearance_lead",
+            "clearance_lag",
+        ):
             if getattr(self, name) < 0:
                 raise ValueError(f"RetargetSettings.{name} must be >= 0, got {getattr(self, name)}")
         self.tip_weights = tuple(float(w) for w in self.tip_weights)
@@ -101,4 +122,7 @@ class RetargetSettings:
         """Plain values (JSON-serialisable; used in the cache key)."""
         d = asdict(self)
         d["tip_weights"] = list(self.tip_weights)
+        if not self.clearance_weight:  # off: the keys (and cached results) of the keypoint-only fit
+            for k in [k for k in d if k.startswith("clearance_")]:
+                del d[k]
         return d
