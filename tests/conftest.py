@@ -37,3 +37,14 @@ def gl():
         mujoco.Renderer(model, 32, 32).close()
     except Exception as e:  # noqa: BLE001 - any GL failure means: no rendering here
         pytest.skip(f"offscreen rendering unavailable: {e}")
+
+
+@pytest.fixture(scope="module")
+def one_torch_thread():
+    """Small batches are dispatch-bound: one torch thread is as fast and does not fight other jobs for cores."""
+    import torch
+
+    n = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(n)

@@ -21,12 +21,7 @@ from maniptrans.retarget.clearance import HandSpheres, ObjectClearance, hand_sph
 FAST = RetargetSettings(iterations=60, first_frame_iterations=200, rescue_iterations=60)
 
 
-@pytest.fixture(autouse=True, scope="module")
-def one_thread():
-    n = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(n)
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
 
 
 def test_depth_is_radius_minus_signed_distance_in_the_objects_frame_beyond_what_is_allowed():

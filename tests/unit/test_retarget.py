@@ -28,13 +28,7 @@ from maniptrans.retarget import (
 FAST = RetargetSettings(iterations=60, first_frame_iterations=200, rescue_iterations=60)
 
 
-@pytest.fixture(autouse=True, scope="module")
-def one_thread():
-    """Small batches are dispatch-bound: one torch thread is as fast and does not fight other jobs for cores."""
-    n = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(n)
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
 
 
 @functools.cache
