@@ -21,6 +21,9 @@ One seed's result is noisy (on ``single_box_2s`` and ``single_cyl_4s`` a method 
 with another): ``--seeds 0,1`` trains every (sequence, method) once per seed (``<method>-seed<k>`` beside seed 0's
 folder) and the SR counts every run.
 
+``--long`` is the long protocol: 2M frames per run and no early stop (a stalled evaluation history often recovers
+later; the budget changes no schedule, so a run that succeeds within 500k succeeds at the same frame either way).
+
 ``--suite articulated`` runs the articulated suite instead (issue #16: box lids, laptops, bottle caps; generated
 clips as npz, E_a in the table).
 
@@ -30,7 +33,7 @@ E_ft. Each transfer's ``result.json`` records it too (``retarget_floor``), and t
 
 Usage: python benchmarks/transfer_suite.py [--suite capture|articulated] [--out DIR] [--frames 500000] [--jobs 2]
     [--only single_2s,...] [--methods maniptrans,rl_only,retarget_residual] [--embodiment inspire] [--seeds 0,1]
-    [--full-budget] [--table-only | --floor]
+    [--full-budget] [--long] [--table-only | --floor]
 """
 
 from __future__ import annotations
@@ -77,6 +80,8 @@ ARTICULATED_SUITE = {
     "bottle_cap_4s": ("bottle_cap", 71, 4.0, ("cylinder",)),
     "bottle_cap_5s": ("bottle_cap", 72, 5.0, ("cylinder",)),
 }
+#: the default frame budget per run, and the long protocol's (``--long``, which also turns the early stop off)
+FRAMES, LONG_FRAMES = 500_000, 2_000_000
 SUITES = {"capture": (SUITE, SUITE_VERSION), "articulated": (ARTICULATED_SUITE, ARTICULATED_VERSION)}
 #: method -> stage.base; maniptrans_wrist_pd and maniptrans_retarget_joints (departures) run on request only
 METHODS = {
@@ -141,13 +146,9 @@ def run_dir_of(out: Path, name: str, method: str, seed: int) -> Path:
     return out / "runs" / name / (method if seed == 0 else f"{method}-seed{seed}")
 
 
-def run_one(clips: Path, out: Path, name: str, method: str, seed: int, args) -> dict | None:
-    """Train and evaluate one method on one sequence with one seed (skipped when its result exists)."""
-    run_dir = run_dir_of(out, name, method, seed)
-    result_file = run_dir / "result.json"
-    if result_file.is_file():
-        return json.loads(result_file.read_text())
-    cmd = [
+def run_command(clips: Path, run_dir: Path, name: str, method: str, seed: int, args) -> list[str]:
+    """The main job's command line for one (sequence, method, seed) run, as a user would type it."""
+    return [
         sys.executable,
         "-m",
         "maniptrans",
@@ -168,6 +169,15 @@ def run_one(clips: Path, out: Path, name: str, method: str, seed: int, args) -> 
         *([f"seed={seed}", f"stage.env.seed={seed}"] if seed else []),  # networks and sampling; the envs' starts
         *args.overrides,
     ]
+
+
+def run_one(clips: Path, out: Path, name: str, method: str, seed: int, args) -> dict | None:
+    """Train and evaluate one method on one sequence with one seed (skipped when its result exists)."""
+    run_dir = run_dir_of(out, name, method, seed)
+    result_file = run_dir / "result.json"
+    if result_file.is_file():
+        return json.loads(result_file.read_text())
+    cmd = run_command(clips, run_dir, name, method, seed, args)
     env = {**os.environ, "OMP_NUM_THREADS": "1", "HYDRA_FULL_ERROR": "1"}
     t = time.perf_counter()
     proc = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True)
@@ -290,11 +300,20 @@ def floor_table(clips: Path, names: list[str], embodiment: str, overrides: list[
     return "\n".join(lines)
 
 
-def main() -> None:
+def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
+    """The command line, with ``--long``'s budget and overrides applied."""
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--suite", choices=list(SUITES), default="capture", help="capture-like clips, or articulated")
     ap.add_argument("--out", type=Path, default=None, help="default: outputs/transfer_suite[_articulated]")
-    ap.add_argument("--frames", type=int, default=500_000, help="training frame budget per (sequence, method)")
+    ap.add_argument(
+        "--frames", type=int, default=None, help=f"training frame budget per (sequence, method); default {FRAMES:,}"
+    )
+    ap.add_argument(
+        "--long",
+        action="store_true",
+        help=f"the long protocol: {LONG_FRAMES:,} frames per run (unless --frames) and no early stop "
+        "(stage.early_stop=false), so that a stalled evaluation history still gets the whole budget",
+    )
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel single-thread runs")
     ap.add_argument("--only", default="", help="comma-separated sequence names (default: all)")
     ap.add_argument("--methods", default=",".join(DEFAULT_METHODS), help=f"comma-separated, of {list(METHODS)}")
@@ -310,7 +329,16 @@ def main() -> None:
     ap.add_argument("--table-only", action="store_true", help="print the table of the finished runs")
     ap.add_argument("--floor", action="store_true", help="print each clip's kinematic retargeting errors; no training")
     ap.add_argument("overrides", nargs="*", help="extra Hydra overrides for every run (e.g. sim.impratio=10)")
-    args = ap.parse_args()
+    args = ap.parse_args(argv)
+    if args.frames is None:
+        args.frames = LONG_FRAMES if args.long else FRAMES
+    if args.long:
+        args.overrides = ["stage.early_stop=false", *args.overrides]
+    return args
+
+
+def main() -> None:
+    args = parse_args()
     sequences = SUITES[args.suite][0]
     if args.out is None:
         args.out = ROOT / "outputs" / ("transfer_suite" if args.suite == "capture" else f"transfer_suite_{args.suite}")

@@ -90,3 +90,21 @@ def test_the_floor_table_retargets_a_suite_clip_without_training(suite, tmp_path
     assert len(per_tip) == 5 and 0 < float(e_ft) < 5 and 0 < float(e_j) < 5
     assert abs(sum(per_tip) / 5 - float(e_ft)) < 0.01  # one hand: E_ft is the mean of its five fingertips
     assert "| mean of 1 |" in text
+
+
+def _budget_and_stop(suite, argv: list[str]) -> tuple[str, list[str]]:
+    args = suite.parse_args(argv)
+    cmd = suite.run_command(Path("clips"), Path("run"), "single_box_2s", "maniptrans", 0, args)
+    (frames,) = [a for a in cmd if a.startswith("stage.total_frames=")]
+    return frames, [a for a in cmd if a.startswith("stage.early_stop")]
+
+
+def test_the_long_protocol_sets_the_budget_and_turns_the_early_stop_off(suite):
+    assert _budget_and_stop(suite, []) == (f"stage.total_frames={suite.FRAMES}", [])
+    assert _budget_and_stop(suite, ["--long"]) == (
+        f"stage.total_frames={suite.LONG_FRAMES}",
+        ["stage.early_stop=false"],
+    )
+    # an explicit budget wins; a user's own override comes after the protocol's, so Hydra takes the user's
+    frames, stops = _budget_and_stop(suite, ["--long", "--frames", "1000000", "stage.early_stop=true"])
+    assert (frames, stops) == ("stage.total_frames=1000000", ["stage.early_stop=false", "stage.early_stop=true"])
