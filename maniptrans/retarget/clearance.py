@@ -68,14 +68,15 @@ def hand_spheres(hand: Hand) -> HandSpheres:
         link = hand.tree.link_index.get(body)
         if link is None:
             continue
-        size, kind = m.geom_size[g], m.geom_type[g]
-        if kind == mujoco.mjtGeom.mjGEOM_SPHERE:
+        # a plain int: the enum's own == is False against numpy integers, so `in (enum, ...)` would never match
+        size, kind = m.geom_size[g], int(m.geom_type[g])
+        if kind == int(mujoco.mjtGeom.mjGEOM_SPHERE):
             r, local = float(size[0]), np.zeros((1, 3))
-        elif kind in (mujoco.mjtGeom.mjGEOM_CAPSULE, mujoco.mjtGeom.mjGEOM_CYLINDER):
+        elif kind in (int(mujoco.mjtGeom.mjGEOM_CAPSULE), int(mujoco.mjtGeom.mjGEOM_CYLINDER)):
             r = float(size[0])
-            half = float(size[1]) if kind == mujoco.mjtGeom.mjGEOM_CAPSULE else max(float(size[1]) - r, 0.0)
+            half = float(size[1]) if kind == int(mujoco.mjtGeom.mjGEOM_CAPSULE) else max(float(size[1]) - r, 0.0)
             local = _grid(np.array([0.0, 0.0, half]), r)
-        elif kind == mujoco.mjtGeom.mjGEOM_BOX:
+        elif kind == int(mujoco.mjtGeom.mjGEOM_BOX):
             r = float(size.min())
             local = _grid(np.asarray(size, dtype=float) - r, r)
         else:

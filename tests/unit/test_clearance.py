@@ -66,6 +66,24 @@ def test_spheres_reach_as_deep_as_mujoco_says_the_hand_penetrates_a_box():
     assert abs(ours - mj_depth) < 0.003, (ours, mj_depth)
 
 
+@pytest.mark.parametrize("name", ["inspire", "shadow"])
+def test_every_colliding_primitive_of_the_hand_is_covered(name):
+    """Boxes, capsules and spheres alike: each colliding geom's link carries spheres of that geom's radius
+    (Inspire's middle phalanges and thumb tip are capsules; the geom type is a numpy integer in the model)."""
+    hand = load_embodiment(name).hand("right")
+    m = hand.model
+    spheres = hand_spheres(hand)
+    for g in range(m.ngeom):
+        if m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0:
+            continue
+        link = hand.tree.link_index[mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, int(m.geom_bodyid[g]))]
+        radius = float(
+            m.geom_size[g][0] if int(m.geom_type[g]) != int(mujoco.mjtGeom.mjGEOM_BOX) else m.geom_size[g].min()
+        )
+        on_link = spheres.radii[spheres.links == link]
+        assert bool(torch.isclose(on_link, torch.tensor(radius)).any()), (name, g, int(m.geom_type[g]), radius)
+
+
 def _resting_box_in_the_fingers(T: int = 24):
     """A Shadow hand's own motion, and a 4 cm cube resting (constant pose) where its fingertips pass."""
     emb = load_embodiment("shadow")
