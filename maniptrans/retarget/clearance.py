@@ -157,9 +157,11 @@ class ObjectClearance:
         return self.weight * _CM2 * self.depth(centres, frames).square().sum(-1)
 
     def digest(self) -> bytes:
-        """Bytes that identify the term (for the retargeting cache key)."""
+        """Bytes that identify the term (for the retargeting cache key): its weight, the hand's spheres, and the
+        objects' hulls, poses and allowed depths."""
         h = hashlib.sha256(repr(self.weight).encode())
-        for x in (*self.planes, *self.rot, *self.pos, *self.allowed):
+        s = self.spheres
+        for x in (s.links, s.offsets, s.radii, *self.planes, *self.rot, *self.pos, *self.allowed):
             h.update(np.ascontiguousarray(x.detach().cpu().numpy()).tobytes())
         return h.digest()
 

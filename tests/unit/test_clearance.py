@@ -141,5 +141,8 @@ def test_clearance_is_off_by_default_and_keys_the_cache_only_when_on():
     term = object_clearance(hand, seq, on)
     keyed = cache_key(hand, traj.joints, traj.wrist_pos, traj.wrist_quat, on, term.digest())
     assert keyed != key
+    # the spheres are part of the term: a hand covered differently must not reuse the cached fit
+    fewer = dataclasses.replace(term, spheres=HandSpheres(*(x[::2] for x in dataclasses.astuple(term.spheres))))
+    assert fewer.digest() != term.digest()
     with pytest.raises(ValueError, match="clearance_weight"):
         RetargetSettings(clearance_weight=-1.0)
