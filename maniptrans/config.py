@@ -609,6 +609,9 @@ class AlgoConfig:
     # torch's fused Adam: one kernel for every parameter's update; on 2 CPU cores it halves the optimiser step of the
     # ppo_cpu networks (1.5 -> 0.7 ms per minibatch, about 13% -> 6% of a minibatch step)
     fused_adam: bool = True
+    # the update's backbone matmuls: float32, bfloat16 (torch.autocast; heads, weights and loss stay float32) or auto
+    # (bfloat16 on a CPU where it is >= 1.5x faster, measured once: maniptrans/rl/precision.py)
+    update_precision: str = "auto"
     bounds_loss_coeff: float = 1e-4
     early_stop_slope: float | None = 1e-4  # stop when the reward's slope over 8, 32 and 64 iterations is below
     network: NetworkConfig = field(default_factory=NetworkConfig)

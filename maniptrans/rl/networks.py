@@ -16,6 +16,7 @@ from torch import nn
 from torchrl.modules import IndependentNormal, ProbabilisticActor
 
 from maniptrans.rl.normalization import RunningNorm
+from maniptrans.rl.precision import full_precision
 
 
 def mlp(sizes: Sequence[int], activation: type[nn.Module], last_activation: bool = True) -> nn.Sequential:
@@ -68,7 +69,7 @@ class GaussianPolicyNet(nn.Module):
         self.log_std = nn.Parameter(init.expand(action_dim).clone() if init.dim() == 0 else init.clone())
 
     def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        loc = self.head(self.backbone(obs))
+        loc = full_precision(self.head, self.backbone(obs))
         return loc, self.log_std.exp().expand_as(loc)
 
 
@@ -81,7 +82,7 @@ class ValueNet(nn.Module):
         self.head = nn.Linear(self.backbone.out_dim, 1)
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
-        return self.head(self.backbone(obs))
+        return full_precision(self.head, self.backbone(obs))
 
 
 class NormalizedInput(nn.Module):

@@ -21,6 +21,7 @@ from tensordict.nn import TensorDictModule
 from torch import nn
 
 from maniptrans.rl.normalization import RunningNorm
+from maniptrans.rl.precision import resolve_update_precision, update_autocast
 
 log = logging.getLogger(__name__)
 
@@ -146,6 +147,9 @@ class PPO:
         self.skipped_steps = 0
         self.optim = torch.optim.Adam(self.params, lr=self._current_lr(), fused=bool(getattr(cfg, "fused_adam", False)))
         self._dist = DistributionCapture(self.loss_actor)
+        self.device = self.params[0].device if self.params else torch.device("cpu")
+        #: the dtype of the update's backbone matmuls (``algo.update_precision``)
+        self.update_dtype = resolve_update_precision(getattr(cfg, "update_precision", "float32"), self.device)
 
     def _current_lr(self) -> float:
         c = self.cfg
@@ -223,13 +227,13 @@ class PPO:
             for start in range(0, n - mb + 1, mb):
                 sub = flat[perm[start : start + mb]]
                 old_loc, old_scale = sub.get("loc").clone(), sub.get("scale").clone()
-                with self._dist as captured:
+                with self._dist as captured, update_autocast(self.update_dtype, self.device):
                     losses = self.loss(sub)
-                if captured.output is not None:  # the loss's own forward of the actor
-                    loc, scale = captured.output
-                else:
-                    params = self.loss_actor.get_dist_params(sub.select(*self.actor_keys).clone())
-                    loc, scale = params.get("loc"), params.get("scale")
+                    if captured.output is not None:  # the loss's own forward of the actor
+                        loc, scale = captured.output
+                    else:
+                        params = self.loss_actor.get_dist_params(sub.select(*self.actor_keys).clone())
+                        loc, scale = params.get("loc"), params.get("scale")
                 b = bounds_loss(loc)
                 total = losses["loss_objective"] + losses["loss_critic"] + c.bounds_loss_coeff * b
                 if "loss_entropy" in losses.keys():
