@@ -74,6 +74,9 @@ def update_autocast(dtype: torch.dtype, device: torch.device | str):
 
 
 def full_precision(layer: torch.nn.Module, x: torch.Tensor) -> torch.Tensor:
-    """``layer(x)`` in float32 even inside an autocast region (the heads: ``loc`` and the value)."""
+    """``layer(x)`` in float32 even inside an autocast region (the heads: ``loc`` and the value); outside one
+    (collection, evaluation) just ``layer(x)``, without the cost of entering a context on every call."""
+    if not torch.is_autocast_enabled(x.device.type):
+        return layer(x)
     with torch.autocast(x.device.type, enabled=False):
         return layer(x.float())
