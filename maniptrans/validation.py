@@ -2,8 +2,8 @@
 
 Hydra's schemas already check types; this checks the values a type cannot: non-positive rates, counts and sizes,
 and a frame budget smaller than one batch, which otherwise end after retargeting in a ``ZeroDivisionError``, a
-MuJoCo error, or a run that trains against frozen physics; and the env task's terms, each entry against its
-function.
+MuJoCo error, or a run that trains against frozen physics; an unknown ``algo.update_precision``, which would only
+fail once the learner is built; and the env task's terms, each entry against its function.
 """
 
 from __future__ import annotations
@@ -57,6 +57,12 @@ def validate_config(cfg: DictConfig) -> None:
                 f"stage.total_frames={total}: less than one batch (stage.env.num_envs x algo.horizon = {envs} x "
                 f"{horizon} = {batch} frames); raise it or shrink the batch"
             )
+    precision = _get(cfg, "algo.update_precision")
+    if precision is not None:
+        from maniptrans.rl.precision import PRECISIONS
+
+        if precision not in PRECISIONS:
+            problems.append(f"algo.update_precision={precision}: expected one of {', '.join(PRECISIONS)}")
     task = _get(cfg, "stage.env.task")
     if task is not None:
         from maniptrans.envs.tasks import build_task  # imports torch: only when there is a task to check

@@ -52,10 +52,13 @@ def test_a_bfloat16_update_moves_the_policy_like_a_float32_one():
     policy = build_imitator_policy(env, algo.network)
     with torch.no_grad():
         batch = env.rollout(32, policy.actor, break_when_any_done=False)
-    start = {k: v.clone() for k, v in policy.actor_net.state_dict().items()}
+    nets = (policy.actor_net, policy.critic_net, policy.value_norm)  # the normalisers too: prepare/update move them
+    starts = [{k: v.clone() for k, v in net.state_dict().items()} for net in nets]
+    start = starts[0]
     steps = {}
     for dtype in (torch.float32, torch.bfloat16):
-        policy.actor_net.load_state_dict(start)
+        for net, state in zip(nets, starts, strict=True):
+            net.load_state_dict(state)
         ppo = build_ppo(policy, algo)
         ppo.update_dtype = dtype
         b = batch.clone()
