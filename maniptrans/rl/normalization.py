@@ -32,7 +32,10 @@ class RunningNorm(nn.Module):
         n = x.shape[0]
         if n == 0:
             return
-        mean, var = x.mean(0), x.var(0, unbiased=False)
+        # two passes: torch's var over dim 0 runs a slow column reduction on CPU (5.6 ms against 0.44 ms for a
+        # (4096, 457) batch on 2 threads); the two-pass form is the textbook-accurate one too
+        mean = x.mean(0)
+        var = (x - mean).square().mean(0)
         delta = mean - self.mean
         total = self.count + n
         self.mean += delta * n / total
