@@ -612,6 +612,9 @@ class AlgoConfig:
     # the update's backbone matmuls: float32, bfloat16 (torch.autocast; heads, weights and loss stay float32) or auto
     # (bfloat16 on a CPU where it is >= 1.5x faster, measured once: maniptrans/rl/precision.py)
     update_precision: str = "auto"
+    # the collector's policy forward: auto (the update's precision, so that the behaviour log-probabilities come from
+    # the network the update recomputes them with), float32 or bfloat16; evaluation always runs in float32
+    collect_precision: str = "auto"
     bounds_loss_coeff: float = 1e-4
     early_stop_slope: float | None = 1e-4  # stop when the reward's slope over 8, 32 and 64 iterations is below
     network: NetworkConfig = field(default_factory=NetworkConfig)
@@ -625,6 +628,9 @@ class AlgoConfig:
             "loss_critic_type": "l2",
             "clip_value": True,
             "normalize_advantage": True,
+            # the critic's explained variance is a diagnostic the project does not log: two reductions per
+            # minibatch saved
+            "log_explained_variance": False,
         }
     )
     advantage: Any = field(

@@ -57,12 +57,13 @@ def validate_config(cfg: DictConfig) -> None:
                 f"stage.total_frames={total}: less than one batch (stage.env.num_envs x algo.horizon = {envs} x "
                 f"{horizon} = {batch} frames); raise it or shrink the batch"
             )
-    precision = _get(cfg, "algo.update_precision")
-    if precision is not None:
-        from maniptrans.rl.precision import PRECISIONS
+    for key in ("algo.update_precision", "algo.collect_precision"):
+        precision = _get(cfg, key)
+        if precision is not None:
+            from maniptrans.rl.precision import PRECISIONS
 
-        if precision not in PRECISIONS:
-            problems.append(f"algo.update_precision={precision}: expected one of {', '.join(PRECISIONS)}")
+            if precision not in PRECISIONS:
+                problems.append(f"{key}={precision}: expected one of {', '.join(PRECISIONS)}")
     task = _get(cfg, "stage.env.task")
     if task is not None:
         from maniptrans.envs.tasks import build_task  # imports torch: only when there is a task to check

@@ -21,7 +21,7 @@ from tensordict.nn import TensorDictModule
 from torch import nn
 
 from maniptrans.rl.normalization import RunningNorm
-from maniptrans.rl.precision import resolve_update_precision, update_autocast
+from maniptrans.rl.precision import resolve_collect_precision, resolve_update_precision, update_autocast
 
 log = logging.getLogger(__name__)
 
@@ -150,6 +150,8 @@ class PPO:
         self.device = self.params[0].device if self.params else torch.device("cpu")
         #: the dtype of the update's backbone matmuls (``algo.update_precision``)
         self.update_dtype = resolve_update_precision(getattr(cfg, "update_precision", "float32"), self.device)
+        #: the dtype of the collector's policy forward (``algo.collect_precision``; auto: :attr:`update_dtype`)
+        self.collect_dtype = resolve_collect_precision(getattr(cfg, "collect_precision", "auto"), self.update_dtype)
 
     def _current_lr(self) -> float:
         c = self.cfg

@@ -4,8 +4,11 @@ Most of a CPU minibatch step is the backbones' matmuls (forward and backward, 10
 bfloat16 dot products (AVX512-BF16, AMX) oneDNN runs them about 3-4x faster than float32. Under
 ``bfloat16`` the update's forward runs in ``torch.autocast``: the backbones' linear layers compute in bfloat16 with
 float32 accumulation, while the weights, the optimiser state, the normaliser, the heads (``loc``, the value) and the
-loss stay float32 (:func:`full_precision`). Collection and evaluation always run in float32, so the behaviour
-log-probabilities the PPO ratio divides by are exact.
+loss stay float32 (:func:`full_precision`).
+
+The collector's policy forward follows the update (``algo.collect_precision``, ``auto``): the behaviour policy is
+then the network the update recomputes the log-probabilities with, so the PPO ratio's first epoch starts at 1 up to
+the matmuls' summation order. Evaluation always runs in float32.
 """
 
 from __future__ import annotations
@@ -66,8 +69,21 @@ def resolve_update_precision(precision: str, device: torch.device | str) -> torc
     return chosen
 
 
+def resolve_collect_precision(precision: str, update_dtype: torch.dtype) -> torch.dtype:
+    """The dtype of the collector's policy matmuls for ``algo.collect_precision``: ``auto`` follows the update's
+    (``update_dtype``, from :func:`resolve_update_precision`).
+
+    Raises:
+        ValueError: an unknown setting.
+    """
+    if precision not in PRECISIONS:
+        raise ValueError(f"algo.collect_precision: expected one of {', '.join(PRECISIONS)}, got {precision!r}")
+    return update_dtype if precision == "auto" else getattr(torch, precision)
+
+
 def update_autocast(dtype: torch.dtype, device: torch.device | str):
-    """The context the update's forward runs in: ``torch.autocast`` for bfloat16, nothing for float32."""
+    """The context the update's (or the collector's) forward runs in: ``torch.autocast`` for bfloat16, nothing for
+    float32."""
     if dtype == torch.float32:
         return contextlib.nullcontext()
     return torch.autocast(torch.device(device).type, dtype=dtype)

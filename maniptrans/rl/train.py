@@ -39,6 +39,7 @@ from maniptrans.rl.networks import (
 from maniptrans.rl.normalization import RunningNorm
 from maniptrans.rl.overlap import OverlappedCollector
 from maniptrans.rl.ppo import PPO, Timer, stop_early
+from maniptrans.rl.precision import update_autocast
 from maniptrans.rl.residual import (
     BaseActionNet,
     CorrectionNet,
@@ -265,15 +266,16 @@ def build_residual_policy(
 
 
 class TimedPolicy(nn.Module):
-    """Wrap the collector's policy to time inference."""
+    """Wrap the collector's policy to time inference, its matmuls in ``dtype`` (``algo.collect_precision``)."""
 
-    def __init__(self, actor, timer: dict):
+    def __init__(self, actor, timer: dict, dtype: torch.dtype = torch.float32, device: str = "cpu"):
         super().__init__()
         self.actor, self.timer = actor, timer
+        self.dtype, self.device = dtype, device
 
     def forward(self, td):
         t = time.perf_counter()
-        with torch.no_grad():
+        with torch.no_grad(), update_autocast(self.dtype, self.device):
             out = self.actor(td)
         self.timer["inference"] = self.timer.get("inference", 0.0) + time.perf_counter() - t
         return out
@@ -512,7 +514,10 @@ def train(run: TrainingRun) -> dict[str, Any]:
 
     def make_collector(actor):
         return hydra.utils.instantiate(collector_cfg.collector)(
-            env, TimedPolicy(actor, timer), frames_per_batch=frames_per_batch, total_frames=remaining
+            env,
+            TimedPolicy(actor, timer, ppo.collect_dtype, ppo.device),
+            frames_per_batch=frames_per_batch,
+            total_frames=remaining,
         )
 
     if not remaining:

@@ -27,6 +27,7 @@ def composed(*overrides):
         ("logger.log_every=0", "logger.log_every=0"),
         ("stage.total_frames=100", "stage.total_frames=100: less than one batch"),
         ("algo.update_precision=half", "algo.update_precision=half: expected one of auto, float32, bfloat16"),
+        ("algo.collect_precision=fp8", "algo.collect_precision=fp8: expected one of auto, float32, bfloat16"),
     ],
 )
 def test_impossible_values_are_named(override, key):

@@ -1,4 +1,5 @@
-"""The PPO update's matmul precision (``algo.update_precision``): bfloat16 backbones, float32 heads and loss."""
+"""The PPO update's and the collector's matmul precision (``algo.update_precision``, ``algo.collect_precision``):
+bfloat16 backbones, float32 heads and loss."""
 
 import pytest
 import torch
@@ -7,8 +8,8 @@ from maniptrans.config import EnvConfig, SimConfig, compose_config
 from maniptrans.embodiments import load_embodiment
 from maniptrans.envs.tracking import TrackingEnv
 from maniptrans.rl.networks import GaussianPolicyNet, ValueNet
-from maniptrans.rl.precision import resolve_update_precision, update_autocast
-from maniptrans.rl.train import build_imitator_policy, build_ppo
+from maniptrans.rl.precision import resolve_collect_precision, resolve_update_precision, update_autocast
+from maniptrans.rl.train import TimedPolicy, build_imitator_policy, build_ppo
 from tests.sequences import fk_sequence
 
 
@@ -19,6 +20,36 @@ def test_settings_resolve_and_a_bad_one_is_named():
     assert resolve_update_precision("auto", "cpu") in (torch.float32, torch.bfloat16)
     with pytest.raises(ValueError, match=r"algo.update_precision.*auto, float32, bfloat16.*'half'"):
         resolve_update_precision("half", "cpu")
+
+
+def test_collection_follows_the_update_unless_told():
+    assert resolve_collect_precision("auto", torch.bfloat16) == torch.bfloat16
+    assert resolve_collect_precision("auto", torch.float32) == torch.float32
+    assert resolve_collect_precision("float32", torch.bfloat16) == torch.float32
+    assert resolve_collect_precision("bfloat16", torch.float32) == torch.bfloat16
+    with pytest.raises(ValueError, match=r"algo.collect_precision.*auto, float32, bfloat16.*'fp8'"):
+        resolve_collect_precision("fp8", torch.float32)
+
+
+def test_a_bfloat16_collector_logs_the_probability_of_the_action_it_took():
+    """The collector's policy under bfloat16: float32 outputs near float32's, and the logged log-probability is the
+    one of the sampled action under the distribution it logged (what the PPO ratio divides by)."""
+    seq = fk_sequence(("right",), T=40)
+    env = TrackingEnv(load_embodiment("inspire"), [seq], EnvConfig(task="imitator", num_envs=16), SimConfig())
+    torch.manual_seed(0)
+    policy = build_imitator_policy(env, compose_config(["algo=ppo_cpu"]).algo.network)
+    td = env.reset()
+    out = {}
+    for dtype in (torch.float32, torch.bfloat16):
+        torch.manual_seed(2)  # the same noise
+        out[dtype] = TimedPolicy(policy.actor, {}, dtype)(td.clone())
+    o32, o16 = out[torch.float32], out[torch.bfloat16]
+    for key in ("loc", "scale", "action", "action_log_prob"):
+        assert o16.get(key).dtype == torch.float32, key
+    assert not torch.equal(o32.get("loc"), o16.get("loc"))  # bfloat16 did run
+    torch.testing.assert_close(o16.get("loc"), o32.get("loc"), atol=0.05, rtol=0.05)
+    dist = torch.distributions.Independent(torch.distributions.Normal(o16.get("loc"), o16.get("scale")), 1)
+    torch.testing.assert_close(o16.get("action_log_prob"), dist.log_prob(o16.get("action")))
 
 
 def test_heads_stay_float32_inside_the_autocast_and_gradients_match_float32():
