@@ -16,15 +16,22 @@ single-hand ``grasp_lift_box``; ``bimanual`` (residual) on the bundled two-hand 
 ``algo=ppo_cpu`` and the paper's network (``algo=ppo``). The residual rows stand on the bundled imitators (their
 frozen forward is a small share of the update).
 
+A row's figures depend on what its policy learns in those iterations (how often its episodes end, how much
+contact its physics solves), so two revisions that round anything differently train different policies and their
+frames/s differ by up to 10% for that reason alone. ``--seeds 0,1,2`` trains every row once per seed (network
+initialisation, sampling and the env's start frames) and prints each run, then a last table of the medians over
+the seeds: compare revisions on that.
+
 Usage: python benchmarks/train_throughput.py [--iterations 4] [--num-envs 128] [--threads 0]
                                              [--rows imitator,residual,bimanual] [--nets ppo_cpu,ppo] [--compile]
-                                             [--collect-threads N]
+                                             [--collect-threads N] [--seeds 0]
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import statistics
 import tempfile
 from pathlib import Path
 
@@ -76,13 +83,25 @@ def run(
     return result
 
 
-def row(task: str, net: str, result: dict) -> str:
+HEADER = (
+    f"{'task':>9}{'network':>9}{'train frames/s':>16}{'raw frames/s':>14}{'train/raw':>11}"
+    f"{'simulation':>12}{'inference':>11}{'update':>9}"
+)
+
+
+def figures(result: dict) -> dict[str, float]:
+    """A run's columns: frames/s trained and replayed, their ratio, the phases' shares of the loop."""
     t = result["time_s"]
     total = sum(t.values()) or 1.0
     fps, raw = result["frames_per_s"], result["raw_frames_per_s"]
+    shares = {k: t[k] / total for k in ("simulation", "inference", "update")}
+    return {"fps": fps, "raw": raw, "ratio": fps / raw, **shares}
+
+
+def row(task: str, net: str, f: dict[str, float], prefix: str = "") -> str:
     return (
-        f"{task:>9}{net:>9}{fps:>16,.0f}{raw:>14,.0f}{fps / raw:>11.2f}"
-        f"{t['simulation'] / total:>12.0%}{t['inference'] / total:>11.0%}{t['update'] / total:>9.0%}"
+        f"{prefix}{task:>9}{net:>9}{f['fps']:>16,.0f}{f['raw']:>14,.0f}{f['ratio']:>11.2f}"
+        f"{f['simulation']:>12.0%}{f['inference']:>11.0%}{f['update']:>9.0%}"
     )
 
 
@@ -100,7 +119,9 @@ def main() -> None:
         default=None,
         help="collector.torch_threads (default: the collector's default; 0: null, torch's own setting throughout)",
     )
+    ap.add_argument("--seeds", default="0", help="train every row once per seed; the last table has the medians")
     args = ap.parse_args()
+    seeds = [int(x) for x in args.seeds.split(",") if x]
     threads = args.threads or os.cpu_count()
     torch.set_num_threads(threads)
     torch.manual_seed(0)
@@ -127,45 +148,58 @@ def main() -> None:
         f"inspire, {args.num_envs} envs, {args.iterations} PPO iterations per row, {threads} threads, "
         f"{os.cpu_count()} CPUs"
     )
-    print(
-        f"{'task':>9}{'network':>9}{'train frames/s':>16}{'raw frames/s':>14}{'train/raw':>11}"
-        f"{'simulation':>12}{'inference':>11}{'update':>9}"
-    )
+    print(HEADER if len(seeds) == 1 else f"{'seed':>5}{HEADER}")
+    medians = []
     with tempfile.TemporaryDirectory() as tmp:
         for net in [n for n in args.nets.split(",") if n]:
             algo = algo_preset(net)
             for r in rows:
-                sides = data[r][0].sides
-                if r == "imitator":
-                    stage = ImitatorStageConfig()
-                else:
-                    stage = ResidualStageConfig()
-                    stage.env.task = "residual"
-                stage.env.num_envs, stage.env.compile = args.num_envs, args.compile
-                cfg = OmegaConf.structured(stage)
-                env = TrackingEnv(emb, data[r], cfg.env, sim, sides, inits[r])
-                if r == "imitator":
-                    policy = build_imitator_policy(env, algo.network)
-                    meta = {"task": "imitator", "embodiment": "inspire", "side": "right"}
-                else:
-                    policy = build_residual_policy(env, algo.network, {s: imitators[s] for s in sides})
-                    meta = {"task": "residual", "embodiment": "inspire", "sides": sides}
-                if args.compile:  # compile the step's terms outside the timing (later runs load Inductor's cache)
-                    with torch.no_grad():
-                        env.rollout(2, policy.actor, break_when_any_done=False)
-                result = run(
-                    env,
-                    policy,
-                    algo,
-                    cfg,
-                    meta,
-                    args.iterations,
-                    Path(tmp) / f"{r}_{net}",
-                    threads,
-                    args.collect_threads,
-                )
-                print(row(r, net, result), flush=True)
-                del env, policy
+                runs = [
+                    train_row(args, r, net, algo, seed, emb, sim, data, inits, imitators, threads, tmp)
+                    for seed in seeds
+                ]
+                for seed, f in zip(seeds, runs, strict=True):
+                    print(row(r, net, f, "" if len(seeds) == 1 else f"{seed:>5}"), flush=True)
+                medians.append(row(r, net, {k: statistics.median(f[k] for f in runs) for k in runs[0]}))
+    if len(seeds) > 1:
+        print(f"\nmedians over seeds {args.seeds}:")
+        print(HEADER)
+        print("\n".join(medians))
+
+
+def train_row(args, r, net, algo, seed, emb, sim, data, inits, imitators, threads, tmp) -> dict[str, float]:
+    """Train row ``r`` with network preset ``net`` from ``seed``; its :func:`figures`."""
+    torch.manual_seed(seed)
+    sides = data[r][0].sides
+    if r == "imitator":
+        stage = ImitatorStageConfig()
+    else:
+        stage = ResidualStageConfig()
+        stage.env.task = "residual"
+    stage.env.num_envs, stage.env.compile, stage.env.seed = args.num_envs, args.compile, seed
+    cfg = OmegaConf.structured(stage)
+    env = TrackingEnv(emb, data[r], cfg.env, sim, sides, inits[r])
+    if r == "imitator":
+        policy = build_imitator_policy(env, algo.network)
+        meta = {"task": "imitator", "embodiment": "inspire", "side": "right"}
+    else:
+        policy = build_residual_policy(env, algo.network, {s: imitators[s] for s in sides})
+        meta = {"task": "residual", "embodiment": "inspire", "sides": sides}
+    if args.compile:  # compile the step's terms outside the timing (later runs load Inductor's cache)
+        with torch.no_grad():
+            env.rollout(2, policy.actor, break_when_any_done=False)
+    result = run(
+        env,
+        policy,
+        algo,
+        cfg,
+        meta,
+        args.iterations,
+        Path(tmp) / f"{r}_{net}_{seed}",
+        threads,
+        args.collect_threads,
+    )
+    return figures(result)
 
 
 if __name__ == "__main__":
