@@ -167,6 +167,20 @@ def contact(s: SimState, ref: dict, ctx: RewardContext, *, near: float, width: f
     return 1.0 / (total + 1e-5)
 
 
+def release_weights(tip_dist: torch.Tensor, far: float, width: float) -> torch.Tensor:
+    """``r_i = clamp((d_ref_i - far) / width, 0, 1)`` from reference fingertip distances ``(..., 5)`` (m): 1 where
+    the human fingertip is at least ``far + width`` from the object, 0 within ``far``."""
+    return ((tip_dist - far) / width).clamp(0.0, 1.0)
+
+
+@exp_reward
+def release(s: SimState, ref: dict, ctx: RewardContext, *, far: float, width: float) -> torch.Tensor:
+    """Per hand ``(N, H)``: ``sum_i |f_i| r_i`` (N), the contact force on the fingertips whose reference has left
+    the object (:func:`release_weights`), so the term is ``w exp(-decay sum_i |f_i| r_i)``: 1 when the fingers the
+    human lifted off touch nothing. Not in the paper (``conf/task/residual_release.yaml``)."""
+    return (contact_magnitudes(s) * release_weights(ref["tip_dist"], far, width)).sum(-1)
+
+
 def _joint_units(s: SimState, slide_scale: float) -> torch.Tensor:
     """``(A,)`` per articulated joint: 1 for a hinge (rad), ``slide_scale`` for a slide (per m)."""
     return torch.where(s.art_hinge, 1.0, slide_scale).to(s.art_q.dtype)

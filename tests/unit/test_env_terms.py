@@ -239,3 +239,22 @@ def test_retarget_wrist_pd_damps_towards_the_reference_velocity():
     assert a[..., :6].abs().max() < 1e-9
     a = retarget_action(state(), ref, ctx).reshape(N, H, -1)
     assert torch.allclose(a[..., 0], full(kd * 0.2)[:, None]) and torch.allclose(a[..., 5], full(kw * 1.0)[:, None])
+
+
+def test_release_term_penalises_force_only_on_fingertips_the_human_lifted_off():
+    """conf/task/residual_release.yaml: w exp(-decay sum_i |f_i| r_i), r_i from the reference tip distances."""
+    release = build_task("residual_release").rewards["release"]
+    ref = reference()
+    ref["tip_dist"] = torch.tensor([0.0, 0.035, 0.06, 0.0, 0.0], dtype=torch.float64).expand(N, H, 5).clone()
+    force = torch.zeros(N, H, 5, 3, dtype=torch.float64)
+    assert torch.allclose(release(state(contact_force=force), ref, params()), full(1.0))  # nothing touches
+    force[..., 0, 2] = 5.0  # thumb: its reference touches the object, r = 0
+    assert torch.allclose(release(state(contact_force=force), ref, params()), full(1.0))
+    force[..., 1, 2] = 2.0  # index: its reference is 3.5 cm off, r = 0.5
+    force[..., 2, 2] = 1.5  # middle: 6 cm off, r = 1
+    assert torch.allclose(release(state(contact_force=force), ref, params()), full(math.exp(-(1.0 + 1.5))))
+    assert torch.allclose(
+        R.release_weights(torch.tensor([0.0, 0.03, 0.035, 0.04, 0.1]), far=0.03, width=0.01),
+        torch.tensor([0.0, 0.0, 0.5, 1.0, 1.0]),
+        atol=1e-6,
+    )
