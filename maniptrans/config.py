@@ -303,6 +303,8 @@ class HandRetargetConfig:
     clearance_weight: float | None = None  # 0: off (the paper)
     clearance_free_depth: float | None = None  # m a collision shape may reach into a resting object (default 2 mm)
     clearance_held_depth: float | None = None  # m it may reach into a held one (the grip; default 15 mm)
+    # > 0: pull each coupled joint towards its ratio of its drive (the real hand's <mimic>); 0: off (the paper)
+    coupling_weight: float | None = None
 
 
 @dataclass

@@ -160,6 +160,17 @@ class KeypointProblem:
         self.p0, self.R0 = p0.to(dt), quat_to_matrix(quat0.to(dt))
         lim = hand.joint_limits.to(dev, dt)
         self.lo, self.hi = lim[:, 0], lim[:, 1]
+        self._coupling = None  # (drivers (A,), matrix (n, A), offset (n,)): q = q[:, drivers] @ matrix.T + offset
+        if settings.coupling_weight > 0:
+            from maniptrans.deploy.coupling import coupling
+
+            c = coupling(hand)
+            if not c.is_identity:
+                self._coupling = (
+                    torch.as_tensor(c.driver_joints, dtype=torch.long, device=dev),
+                    torch.as_tensor(c.matrix, dtype=dt, device=dev),
+                    torch.as_tensor(c.offset, dtype=dt, device=dev),
+                )
 
     @property
     def num_frames(self) -> int:
@@ -184,13 +195,23 @@ class KeypointProblem:
 
     def data_loss(self, p: Params, frames: torch.Tensor) -> torch.Tensor:
         """``(B,)`` weighted mean squared distance of the body points to their keypoints (cm^2), plus the
-        clearance term when there is one."""
+        clearance and coupling terms when there are."""
         pts = self.world_points(p, frames)
         err = (pts[:, : self._num_points] - self.targets[frames]).square().sum(-1)
         loss = _CM2 * (err * self.weights[frames]).sum(-1)
         if self.clearance is not None:
             loss = loss + self.clearance.loss(pts[:, self._num_points :], frames)
+        if self._coupling is not None:
+            loss = loss + self.settings.coupling_weight * self.coupling_error(p.q).square().sum(-1)
         return loss
+
+    def coupling_error(self, q: torch.Tensor) -> torch.Tensor:
+        """``(B, n)`` how far each joint of ``q`` ``(B, n)`` is from its ratio of the joint that drives it on the real
+        hand (rad; 0 for the drives themselves and for a hand without couplings)."""
+        if self._coupling is None:
+            return torch.zeros_like(q)
+        drivers, matrix, offset = self._coupling
+        return q - (q[:, drivers] @ matrix.T + offset)
 
     def clamp_(self, p: Params) -> None:
         """Project the joint angles onto the limits, in place."""

@@ -50,6 +50,9 @@ class RetargetSettings:
         clearance_held_depth: how deep (m) they may reach into an object held off its support (the grip).
         clearance_lead: s of the ramp from the free to the held depth before each lift-off.
         clearance_lag: s of the ramp back after each touchdown.
+        coupling_weight: weight of the squared deviation (rad^2) of each coupled joint from its ratio of the joint
+            that drives it on the real hand (URDF ``<mimic>``, the embodiment's ``actuation.mimic``), relative to
+            the weighted mean squared keypoint error (cm^2); 0: off (the paper's fit treats the joints as free).
     """
 
     # a quarter of the earlier 150/400/150 steps: 4.0-4.3x faster for +0.05-0.07 cm mean fingertip error (Inspire,
@@ -77,6 +80,7 @@ class RetargetSettings:
     clearance_held_depth: float = 0.015
     clearance_lead: float = 0.25
     clearance_lag: float = 0.1
+    coupling_weight: float = 0.0
 
     def __post_init__(self) -> None:
         """Validate eagerly.
@@ -104,6 +108,7 @@ class RetargetSettings:
             "clearance_held_depth",
             "clearance_lead",
             "clearance_lag",
+            "coupling_weight",
         ):
             if getattr(self, name) < 0:
                 raise ValueError(f"RetargetSettings.{name} must be >= 0, got {getattr(self, name)}")
@@ -125,4 +130,6 @@ class RetargetSettings:
         if not self.clearance_weight:  # off: the keys (and cached results) of the keypoint-only fit
             for k in [k for k in d if k.startswith("clearance_")]:
                 del d[k]
+        if not self.coupling_weight:  # off: the keys of the fit without it
+            del d["coupling_weight"]
         return d

@@ -248,3 +248,28 @@ def test_kinematic_floor_averages_every_hand_in_cm():
     assert kinematic_floor({"right": right})["E_ft_cm"] == pytest.approx(1.0)
     with pytest.raises(ValueError, match="at least one hand"):
         kinematic_floor({})
+
+
+def test_coupling_term_keeps_mimic_joints_near_their_ratio():
+    """``coupling_weight``: the Inspire's intermediate joints follow their proximal drives (the RH56's 1:1 mimic
+    and the thumb's 1.6 / 2.4) far more closely than the free fit, for a modest keypoint cost."""
+    from maniptrans.deploy.coupling import coupling
+
+    seq = mano_standin(40, seed=3)
+    traj = seq.hands["right"]
+    h = hand("inspire")
+    c = coupling(h)
+    drivers, matrix, offset = (torch.as_tensor(x) for x in (c.driver_joints, c.matrix, c.offset))
+
+    def fit(weight):
+        s = dataclasses.replace(FAST, passes=1, coupling_weight=weight)
+        r = retarget_keypoints(h, traj.joints, traj.wrist_pos, traj.wrist_quat, s)
+        q = r.q.double()
+        return r, (q - (q[:, drivers] @ matrix.T + offset)).abs().max(-1).values.mean()
+
+    free, free_dev = fit(0.0)
+    coupled, coupled_dev = fit(100.0)
+    assert coupled_dev < 0.5 * free_dev, (float(free_dev), float(coupled_dev))
+    assert coupled.mean_keypoint_error < free.mean_keypoint_error + 0.01  # m
+    assert "coupling_weight" not in RetargetSettings().to_dict()  # off: the cache keys of the fit without it
+    assert RetargetSettings(coupling_weight=1.0).to_dict()["coupling_weight"] == 1.0
