@@ -6,6 +6,7 @@ motion). Errors are absolute (metres as the paper; no scaling of the human data)
 human keypoints (Allegro is about 2x human size and has no pinky) keeps the error of its best fit.
 
     python benchmarks/retarget_accuracy.py [--track PATH] [--embodiments inspire shadow allegro mano]
+                                           [--coupling-weight W]
 """
 
 from __future__ import annotations
@@ -37,6 +38,12 @@ def parse_args() -> argparse.Namespace:
     p.add_argument("--seed", type=int, default=0, help="seed of the MANO stand-in motion")
     p.add_argument("--threads", type=int, default=None, help="torch threads (default: torch's choice)")
     p.add_argument("--iterations", type=int, default=None, help="override RetargetSettings.iterations")
+    p.add_argument(
+        "--coupling-weight",
+        type=float,
+        default=0.0,
+        help="RetargetSettings.coupling_weight: pull coupled joints towards the real hand's ratios (0: off, the paper)",
+    )
     p.add_argument("--device", default="cpu")
     return p.parse_args()
 
@@ -61,6 +68,7 @@ def main() -> None:
     settings = RetargetSettings()
     if args.iterations is not None:
         settings.iterations = args.iterations
+    settings.coupling_weight = args.coupling_weight
     print(f"settings: {settings.to_dict()}")
     print(f"torch threads: {torch.get_num_threads()}, device: {args.device}")
     header = f"{'input':<44}{'hand':<9}{'frames':>7}{'tip mean':>10}{'tip max':>9}{'kp mean':>9}{'time s':>8}"
