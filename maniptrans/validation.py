@@ -3,8 +3,8 @@
 Hydra's schemas already check types; this checks the values a type cannot: non-positive rates, counts and sizes,
 and a frame budget smaller than one batch, which otherwise end after retargeting in a ``ZeroDivisionError``, a
 MuJoCo error, or a run that trains against frozen physics; an unknown ``algo.update_precision`` or
-``algo.collect_precision``, which would only
-fail once the learner is built; and the env task's terms, each entry against its function.
+``algo.collect_precision``, which would only fail once the learner is built; and the env task's terms, each entry
+against its function.
 """
 
 from __future__ import annotations
