@@ -32,6 +32,7 @@ from maniptrans.eval.baselines import RetargetOnlyPolicy
 from maniptrans.eval.metrics import PAPER_CRITERIA, RolloutMetrics, SuccessCriteria, score, summarize
 from maniptrans.eval.rollout import Rollout, record_rollouts
 from maniptrans.eval.table import format_markdown, to_csv, write_text_atomic
+from maniptrans.retarget.sequence import settings_from_block
 
 log = logging.getLogger(__name__)
 
@@ -53,6 +54,7 @@ class EnvSettings:
     env: Any  # EnvConfig
     sim: Any  # SimConfig
     objects: Any  # ObjectsConfig
+    retarget: Any = None  # RetargetSettings of the reference (None: the embodiment's own)
 
 
 def noisy(seq: Sequence, sigma: float, seed: int) -> Sequence:
@@ -147,7 +149,13 @@ class Evaluation:
         sides = seqs[0].sides
         env_cfg = evaluation_env_config(settings.env, len(seqs), **({} if task is None else {"task": task}))
         return TrackingEnv(
-            self.emb, seqs, env_cfg, settings.sim, sides, retargeted_inits(self.emb, seqs, sides), settings.objects
+            self.emb,
+            seqs,
+            env_cfg,
+            settings.sim,
+            sides,
+            retargeted_inits(self.emb, seqs, sides, settings.retarget),
+            settings.objects,
         )
 
     def run(self, clean: list[Sequence], method: str, make_policy, settings: EnvSettings | None = None) -> None:
@@ -179,8 +187,10 @@ class Evaluation:
 
 # --------------------------------------------------------------------------------------------- the stage
 def _checkpoint_settings(ck: dict, default: EnvSettings) -> EnvSettings:
-    """The env, sim and object settings a checkpoint was trained with (``default`` where it has no config), with
-    the env task its meta names (``env_task``); the simulation backend and its threads are the evaluation's."""
+    """The env, sim, object and retargeting settings a checkpoint was trained with (``default`` where it has no
+    config), with the env task its meta names (``env_task``); the simulation backend and its threads are the
+    evaluation's. The retargeting is the run's (its ``embodiment.retarget`` block, e.g. a coupling or clearance
+    weight): the policy was trained on those references and their joint targets."""
     conf = ck.get("config") or {}
     task = ck["meta"].get("env_task")  # the task node (older checkpoints: the task's name)
     env = (conf.get("stage") or {}).get("env")
@@ -194,7 +204,9 @@ def _checkpoint_settings(ck: dict, default: EnvSettings) -> EnvSettings:
     run_on = {"backend": default.sim.backend, "threads": default.sim.threads}
     sim = OmegaConf.merge(OmegaConf.structured(SimConfig), conf.get("sim", default.sim), run_on)
     objects = OmegaConf.merge(OmegaConf.structured(ObjectsConfig), conf.get("objects", default.objects))
-    return EnvSettings(env, sim, objects)
+    block = (conf.get("embodiment") or {}).get("retarget")
+    retarget = default.retarget if block is None else settings_from_block(block)
+    return EnvSettings(env, sim, objects, retarget)
 
 
 def _find_sequence(name: str, pool: dict[str, Sequence], ck: dict, path: Path) -> Sequence:

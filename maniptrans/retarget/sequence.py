@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import logging
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import torch
 
@@ -138,5 +140,10 @@ def retarget_sequence(
 
 def embodiment_settings(emb: Embodiment) -> RetargetSettings:
     """The default settings with the embodiment's own ``retarget`` entries (its YAML's ``retarget:`` block)."""
-    own = emb.cfg.get("retarget") or {}
-    return RetargetSettings(**{k: v for k, v in dict(own).items() if v is not None})
+    return settings_from_block(emb.cfg.get("retarget"))
+
+
+def settings_from_block(block: Mapping[str, Any] | None) -> RetargetSettings:
+    """The default settings with the entries of a ``retarget:`` block (an embodiment config's; null entries keep
+    the default), e.g. the block a checkpoint's run was trained with."""
+    return RetargetSettings(**{k: v for k, v in dict(block or {}).items() if v is not None})
