@@ -10,7 +10,8 @@ imitators for a fixed frame budget, stopping at the first successful determinist
 (``stage.base=imitator`` ManipTrans, ``none`` RL-Only, ``retarget`` Retarget+Residual; every transfer also rolls
 out Retarget-Only). ``--methods maniptrans_wrist_pd`` adds ManipTrans with a wrist PD in its base
 (``stage.base=imitator_wrist_pd``, a departure from the paper), ``maniptrans_retarget_joints`` the imitators' wrist
-commands with the retargeted joint targets (``stage.base=imitator_wrist``, a departure).
+commands with the retargeted joint targets (``stage.base=imitator_wrist``, a departure), ``maniptrans_capture`` the
+measured best departures together (``recipe=capture``: ``conf/recipe/capture.yaml``).
 
 The suite is resumable: each (sequence, method) run leaves ``<out>/runs/<sequence>/<method>/result.json`` and is
 skipped when rerun; jobs run one single-thread process per core (``--jobs``). The sequences are regenerated
@@ -83,13 +84,15 @@ ARTICULATED_SUITE = {
 #: the default frame budget per run, and the long protocol's (``--long``, which also turns the early stop off)
 FRAMES, LONG_FRAMES = 500_000, 2_000_000
 SUITES = {"capture": (SUITE, SUITE_VERSION), "articulated": (ARTICULATED_SUITE, ARTICULATED_VERSION)}
-#: method -> stage.base; maniptrans_wrist_pd and maniptrans_retarget_joints (departures) run on request only
+#: method -> its overrides of the main job; maniptrans_wrist_pd, maniptrans_retarget_joints and maniptrans_capture
+#: (departures) run on request only
 METHODS = {
-    "maniptrans": "imitator",
-    "rl_only": "none",
-    "retarget_residual": "retarget",
-    "maniptrans_wrist_pd": "imitator_wrist_pd",
-    "maniptrans_retarget_joints": "imitator_wrist",
+    "maniptrans": ("stage.base=imitator",),
+    "rl_only": ("stage.base=none",),
+    "retarget_residual": ("stage.base=retarget",),
+    "maniptrans_wrist_pd": ("stage.base=imitator_wrist_pd",),
+    "maniptrans_retarget_joints": ("stage.base=imitator_wrist",),
+    "maniptrans_capture": ("recipe=capture",),  # conf/recipe/capture.yaml: the measured best departures together
 }
 DEFAULT_METHODS = ("maniptrans", "rl_only", "retarget_residual")  # the paper's Table 1 (and Retarget-Only)
 ROW_ORDER = (
@@ -99,6 +102,7 @@ ROW_ORDER = (
     "retarget_residual",
     "maniptrans_wrist_pd",
     "maniptrans_retarget_joints",
+    "maniptrans_capture",
 )
 
 
@@ -157,7 +161,7 @@ def run_command(clips: Path, run_dir: Path, name: str, method: str, seed: int, a
         *(["data=npz", f"data.path={clips}"] if args.suite == "articulated" else ["data=tracks", f"data.path={clips}"]),
         *(["data.unit_scale=0.001"] if args.suite != "articulated" else []),
         f"stage.sequence={name}",
-        f"stage.base={METHODS[method]}",
+        *METHODS[method],
         f"stage.total_frames={args.frames}",
         # wall time and frames to the first successful deterministic rollout; or the whole budget, the best
         # evaluation kept (--full-budget)
@@ -210,6 +214,7 @@ def table(out: Path, names: list[str], suite: str = "capture", seeds: tuple[int,
     to_success: dict[str, list[int]] = {m: [] for m in ROW_ORDER}
     floors: dict[str, dict] = {}  # per sequence, the kinematic retargeting's errors (the same for every method)
     for name in names:
+        retarget_only_from = None  # the first run of seed 0 that has the sequence's Retarget-Only rollout
         for method in METHODS:
             for seed in seeds:
                 f = run_dir_of(out, name, method, seed) / "result.json"
@@ -220,8 +225,10 @@ def table(out: Path, names: list[str], suite: str = "capture", seeds: tuple[int,
                     floors.setdefault(name, r["retarget_floor"])
                 for ep in r["report"].get("episodes", []):
                     key = ep["method"] if ep["method"] == "retarget_only" else method
-                    if key == "retarget_only" and (method != "maniptrans" or seed != seeds[0]):
-                        continue  # Retarget-Only once per sequence (every transfer rolls it out)
+                    if key == "retarget_only":  # once per sequence (every transfer rolls it out)
+                        if seed != seeds[0] or retarget_only_from not in (None, method):
+                            continue
+                        retarget_only_from = method
                     episodes[key].append(ep)
                 walls[method].append(r.get("suite_wall_s", r.get("wall_s", math.nan)))
                 if r.get("first_success"):

@@ -4,6 +4,7 @@ defaults:
   - maniptrans_schema
   - embodiment: inspire
   - stage: transfer
+  - recipe: null  # a named set of measured departures for the residual stages, e.g. recipe=capture
   - sim: cpu
   - data: npz
   - algo: ppo_cpu

@@ -59,7 +59,7 @@ def test_the_success_rate_counts_every_seed_and_retarget_only_once(suite, tmp_pa
     sr_single, sr_bi, *_, done, failures, wall, frames = rows["maniptrans"][:-1]
     assert (sr_single, sr_bi, done) == ("50", "50", "4")
     assert failures == "object@40/100 x2" and frames == "300k"
-    # Retarget-Only: once per sequence, from seed 0's ManipTrans runs
+    # Retarget-Only: once per sequence, from seed 0's runs (ManipTrans's first)
     assert rows["retarget_only"][0:2] == ["0", "0"] and rows["retarget_only"][-5] == "2"
     # a method run with one seed only: that run
     assert rows["retarget_residual"][0:2] == ["100", "-"]
@@ -67,6 +67,16 @@ def test_the_success_rate_counts_every_seed_and_retarget_only_once(suite, tmp_pa
     single = suite.table(tmp_path, names).splitlines()
     row = next(line for line in single if line.startswith("| maniptrans"))
     assert row.split("|")[2:4] == [" 100 ", " 0 "]
+
+
+def test_retarget_only_comes_from_whichever_method_ran(suite, tmp_path):
+    names = ["single_a", "bimanual_b"]
+    for name, bimanual in (("single_a", False), ("bimanual_b", True)):
+        for method in ("retarget_residual", "maniptrans_capture"):
+            _write(suite.run_dir_of(tmp_path, name, method, 0), method, True, bimanual)
+    row = next(x for x in suite.table(tmp_path, names).splitlines() if x.startswith("| retarget_only"))
+    cells = [c.strip() for c in row.split("|")[2:]]
+    assert cells[0:2] == ["0", "0"] and cells[-5] == "2"  # one rollout per sequence, not one per method
 
 
 def test_the_kinematic_floor_is_averaged_once_per_sequence(suite, tmp_path):
@@ -108,3 +118,25 @@ def test_the_long_protocol_sets_the_budget_and_turns_the_early_stop_off(suite):
     # an explicit budget wins; a user's own override comes after the protocol's, so Hydra takes the user's
     frames, stops = _budget_and_stop(suite, ["--long", "--frames", "1000000", "stage.early_stop=true"])
     assert (frames, stops) == ("stage.total_frames=1000000", ["stage.early_stop=false", "stage.early_stop=true"])
+
+
+@pytest.mark.parametrize(
+    ("method", "base", "task"),
+    [
+        ("maniptrans", "imitator", "residual"),
+        ("rl_only", "none", "residual"),
+        ("retarget_residual", "retarget", "residual"),
+        ("maniptrans_retarget_joints", "imitator_wrist", "residual"),
+        ("maniptrans_capture", "imitator_wrist", "residual_lookahead"),
+    ],
+)
+def test_every_method_composes_into_the_main_jobs_config(suite, method, base, task):
+    from maniptrans.config import compose_config
+
+    cmd = suite.run_command(Path("clips"), Path("run"), "single_box_2s", method, 0, suite.parse_args([]))
+    overrides = [a for a in cmd[3:] if not a.startswith("hydra.")]  # after `python -m maniptrans`
+    cfg = compose_config(overrides)
+    assert (cfg.stage.base, cfg.stage.env.task.name) == (base, task)
+    capture = method == "maniptrans_capture"
+    assert cfg.stage.env.lookahead_frames == (6 if capture else 0)
+    assert (cfg.embodiment.retarget.coupling_weight or 0.0) == (10.0 if capture else 0.0)
