@@ -34,7 +34,7 @@ E_ft. Each transfer's ``result.json`` records it too (``retarget_floor``), and t
 
 Usage: python benchmarks/transfer_suite.py [--suite capture|articulated] [--out DIR] [--frames 500000] [--jobs 2]
     [--only single_2s,...] [--methods maniptrans,rl_only,retarget_residual] [--embodiment inspire] [--seeds 0,1]
-    [--full-budget] [--long] [--table-only | --floor]
+    [--full-budget] [--long] [--table-only [--per-clip] | --floor]
 """
 
 from __future__ import annotations
@@ -278,6 +278,60 @@ def table(out: Path, names: list[str], suite: str = "capture", seeds: tuple[int,
     return "\n".join(lines)
 
 
+def _outcome(result: dict) -> str:
+    """One run's cell in the per-clip table: frames to the first success (``389k``), or the kept policy's failure
+    (``object@174/467``: its termination, frame and the clip's length; a bimanual clip's earliest)."""
+    if result.get("first_success"):
+        return f"{result['first_success']['frames'] / 1e3:.0f}k"
+    own = [e for e in result["report"].get("episodes", []) if e["method"] != "retarget_only"]
+    failed = sorted((e for e in own if e["failure"]), key=lambda e: e["failure_frame"] or 0)
+    if failed:
+        return f"{failed[0]['failure']}@{failed[0]['failure_frame']}/{failed[0]['seq_len']}"
+    return "passed" if own and all(e["success"] for e in own) else "?"
+
+
+def per_clip_table(out: Path, names: list[str], seeds: tuple[int, ...] = (0,)) -> str:
+    """Per clip and method, each seed's outcome (frames to the first success, or termination@frame/length), the
+    seeds joined by `` / `` in the order given; Retarget-Only's from the first run of the first seed; a last row
+    counts each method's passes over its finished runs."""
+    runs: dict[tuple[str, str], list[str]] = {}
+    retarget_only: dict[str, str] = {}
+    for name in names:
+        for method in METHODS:
+            cells = []
+            for seed in seeds:
+                f = run_dir_of(out, name, method, seed) / "result.json"
+                if not f.is_file():
+                    cells.append("-")
+                    continue
+                r = json.loads(f.read_text())
+                cells.append(_outcome(r))
+                if seed == seeds[0] and name not in retarget_only:
+                    ro = [e for e in r["report"].get("episodes", []) if e["method"] == "retarget_only"]
+                    if ro:
+                        e = ro[0]
+                        retarget_only[name] = "passed" if e["success"] else f"{e['failure']}@{e['failure_frame']}"
+            if any(c != "-" for c in cells):
+                runs[(name, method)] = cells
+    methods = [m for m in METHODS if any((n, m) in runs for n in names)]
+    lines = [
+        f"per clip: frames to the first success or termination@frame/length, seeds {' / '.join(map(str, seeds))}",
+        "",
+        "| clip | retarget_only | " + " | ".join(methods) + " |",
+        "|---|---|" + "---|" * len(methods),
+    ]
+    for name in names:
+        cells = [" / ".join(runs.get((name, m), ["-"] * len(seeds))) for m in methods]
+        lines.append(f"| {name} | {retarget_only.get(name, '-')} | " + " | ".join(cells) + " |")
+    counts = []
+    for m in methods:
+        done = [c for n in names for c in runs.get((n, m), []) if c != "-"]
+        counts.append(f"{sum(c.endswith('k') or c == 'passed' for c in done)} of {len(done)}")
+    ro_done = list(retarget_only.values())
+    lines.append(f"| passed | {ro_done.count('passed')} of {len(ro_done)} | " + " | ".join(counts) + " |")
+    return "\n".join(lines)
+
+
 def floor_table(clips: Path, names: list[str], embodiment: str, overrides: list[str]) -> str:
     """Per clip, the kinematic retargeting's E_j and E_ft (cm, all frames, every hand; no physics), through the
     transfers' own data config (``data=tracks`` with its preprocessing, the fingertips pressed as they are)."""
@@ -334,6 +388,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         help="train for the whole frame budget instead of stopping at the first success (the best evaluation is kept)",
     )
     ap.add_argument("--table-only", action="store_true", help="print the table of the finished runs")
+    ap.add_argument(
+        "--per-clip", action="store_true", help="also print each clip's outcome per method and seed (frames or failure)"
+    )
     ap.add_argument("--floor", action="store_true", help="print each clip's kinematic retargeting errors; no training")
     ap.add_argument("overrides", nargs="*", help="extra Hydra overrides for every run (e.g. sim.impratio=10)")
     args = ap.parse_args(argv)
@@ -375,6 +432,9 @@ def main() -> None:
         with ThreadPoolExecutor(args.jobs) as pool:
             list(pool.map(lambda job: run_one(clips, args.out, *job, args), jobs))
     print(table(args.out, names, args.suite, seeds))
+    if args.per_clip:
+        print()
+        print(per_clip_table(args.out, names, seeds))
 
 
 if __name__ == "__main__":

@@ -140,3 +140,19 @@ def test_every_method_composes_into_the_main_jobs_config(suite, method, base, ta
     capture = method == "maniptrans_capture"
     assert cfg.stage.env.lookahead_frames == (6 if capture else 0)
     assert (cfg.embodiment.retarget.coupling_weight or 0.0) == (10.0 if capture else 0.0)
+
+
+def test_the_per_clip_table_lists_each_seed_and_counts_the_passes(suite, tmp_path):
+    names = ["single_a", "bimanual_b"]
+    _write(suite.run_dir_of(tmp_path, "single_a", "maniptrans", 0), "maniptrans", True, False, 200_000)
+    _write(suite.run_dir_of(tmp_path, "single_a", "maniptrans", 1), "maniptrans", False, False)
+    _write(suite.run_dir_of(tmp_path, "bimanual_b", "maniptrans", 1), "maniptrans", True, True, 400_000)
+    _write(suite.run_dir_of(tmp_path, "bimanual_b", "retarget_residual", 0), "retarget_residual", False, True)
+    lines = suite.per_clip_table(tmp_path, names, seeds=(0, 1)).splitlines()
+    header = [c.strip() for c in lines[2].split("|")[1:-1]]
+    assert header == ["clip", "retarget_only", "maniptrans", "retarget_residual"]
+    rows = {line.split("|")[1].strip(): [c.strip() for c in line.split("|")[2:-1]] for line in lines[4:]}
+    assert rows["single_a"] == ["object@9", "200k / object@40/100", "- / -"]
+    # seed 0 of bimanual_b ran only Retarget+Residual: Retarget-Only's cell comes from that run
+    assert rows["bimanual_b"] == ["object@9", "- / 400k", "object@40/100 / -"]
+    assert rows["passed"] == ["0 of 2", "2 of 3", "0 of 1"]
