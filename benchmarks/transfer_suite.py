@@ -332,6 +332,41 @@ def per_clip_table(out: Path, names: list[str], seeds: tuple[int, ...] = (0,)) -
     return "\n".join(lines)
 
 
+def common_passes_table(out: Path, names: list[str], seeds: tuple[int, ...] = (0,)) -> str:
+    """Each method's errors and frames over only the (clip, seed) runs that every method with a run there passed:
+    the main table averages each method over its own passes, which differ in number and difficulty."""
+    passed: dict[str, dict[tuple[str, int], tuple[dict, int]]] = {}
+    for name in names:
+        for method in METHODS:
+            for seed in seeds:
+                f = run_dir_of(out, name, method, seed) / "result.json"
+                if not f.is_file():
+                    continue
+                r = json.loads(f.read_text())
+                own = [e for e in r["report"].get("episodes", []) if e["method"] != "retarget_only"]
+                runs = passed.setdefault(method, {})
+                if r.get("first_success") and own and all(e["success"] for e in own):
+                    runs[(name, seed)] = (own, r["first_success"]["frames"])
+                else:
+                    runs.setdefault((name, seed), None)
+    methods = [m for m in METHODS if m in passed]
+    keys = {k for m in methods for k in passed[m]}
+    common = sorted(k for k in keys if all(passed[m].get(k) for m in methods))
+    lines = [
+        f"over the {len(common)} (clip, seed) runs that every method ({', '.join(methods)}) passed",
+        "",
+        "| method | E_r (deg) | E_t (cm) | E_j (cm) | E_ft (cm) | median frames to success |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    for m in methods:
+        eps = [e for k in common for e in passed[m][k][0]]
+        frames = [passed[m][k][1] for k in common]
+        errs = " | ".join(f"{_mean([e.get(k) for e in eps]):.2f}" for k in ("E_r", "E_t", "E_j", "E_ft"))
+        med = f"{statistics.median(frames) / 1e3:.0f}k" if frames else "-"
+        lines.append(f"| {m} | {errs} | {med} |")
+    return "\n".join(lines)
+
+
 def floor_table(clips: Path, names: list[str], embodiment: str, overrides: list[str]) -> str:
     """Per clip, the kinematic retargeting's E_j and E_ft (cm, all frames, every hand; no physics), through the
     transfers' own data config (``data=tracks`` with its preprocessing, the fingertips pressed as they are)."""
@@ -389,7 +424,10 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     )
     ap.add_argument("--table-only", action="store_true", help="print the table of the finished runs")
     ap.add_argument(
-        "--per-clip", action="store_true", help="also print each clip's outcome per method and seed (frames or failure)"
+        "--per-clip",
+        action="store_true",
+        help="also print each clip's outcome per method and seed (frames or failure), and the errors over "
+        "the runs every method passed",
     )
     ap.add_argument("--floor", action="store_true", help="print each clip's kinematic retargeting errors; no training")
     ap.add_argument("overrides", nargs="*", help="extra Hydra overrides for every run (e.g. sim.impratio=10)")
@@ -435,6 +473,8 @@ def main() -> None:
     if args.per_clip:
         print()
         print(per_clip_table(args.out, names, seeds))
+        print()
+        print(common_passes_table(args.out, names, seeds))
 
 
 if __name__ == "__main__":

@@ -156,3 +156,16 @@ def test_the_per_clip_table_lists_each_seed_and_counts_the_passes(suite, tmp_pat
     # seed 0 of bimanual_b ran only Retarget+Residual: Retarget-Only's cell comes from that run
     assert rows["bimanual_b"] == ["object@9", "- / 400k", "object@40/100 / -"]
     assert rows["passed"] == ["0 of 2", "2 of 3", "0 of 1"]
+
+
+def test_the_common_passes_table_averages_only_the_runs_every_method_passed(suite, tmp_path):
+    names = ["single_a", "bimanual_b"]
+    _write(suite.run_dir_of(tmp_path, "single_a", "maniptrans", 0), "maniptrans", True, False, 200_000)
+    _write(suite.run_dir_of(tmp_path, "single_a", "retarget_residual", 0), "retarget_residual", True, False, 600_000)
+    _write(suite.run_dir_of(tmp_path, "bimanual_b", "maniptrans", 0), "maniptrans", True, True, 100_000)
+    _write(suite.run_dir_of(tmp_path, "bimanual_b", "retarget_residual", 0), "retarget_residual", False, True)
+    text = suite.common_passes_table(tmp_path, names)
+    assert text.startswith("over the 1 (clip, seed) runs that every method (maniptrans, retarget_residual) passed")
+    rows = {line.split("|")[1].strip(): line.split("|")[-2].strip() for line in text.splitlines()[4:]}
+    # bimanual_b is left out: Retarget+Residual failed it, so ManipTrans's 100k there does not count
+    assert rows == {"maniptrans": "200k", "retarget_residual": "600k"}
