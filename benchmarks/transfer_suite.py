@@ -208,13 +208,16 @@ def _mean(values: list[float]) -> float:
 
 def table(out: Path, names: list[str], suite: str = "capture", seeds: tuple[int, ...] = (0,)) -> str:
     """The summary table (one row per method) from every finished run under ``out/runs`` of ``seeds``: the SR
-    counts every (sequence, seed) run; Retarget-Only, deterministic and without training, once per sequence."""
+    counts every (sequence, seed) run; Retarget-Only, deterministic and without training, once per sequence (from the
+    first run found)."""
     episodes: dict[str, list[dict]] = {m: [] for m in ROW_ORDER}
     walls: dict[str, list[float]] = {m: [] for m in ROW_ORDER}
     to_success: dict[str, list[int]] = {m: [] for m in ROW_ORDER}
     floors: dict[str, dict] = {}  # per sequence, the kinematic retargeting's errors (the same for every method)
     for name in names:
-        retarget_only_from = None  # the first run of seed 0 that has the sequence's Retarget-Only rollout
+        # the first run (of any method and seed) with the sequence's Retarget-Only rollout: it trains nothing, so
+        # every run of the clip rolls out the same one
+        retarget_only_from = None
         for method in METHODS:
             for seed in seeds:
                 f = run_dir_of(out, name, method, seed) / "result.json"
@@ -226,9 +229,9 @@ def table(out: Path, names: list[str], suite: str = "capture", seeds: tuple[int,
                 for ep in r["report"].get("episodes", []):
                     key = ep["method"] if ep["method"] == "retarget_only" else method
                     if key == "retarget_only":  # once per sequence (every transfer rolls it out)
-                        if seed != seeds[0] or retarget_only_from not in (None, method):
+                        if retarget_only_from not in (None, (method, seed)):
                             continue
-                        retarget_only_from = method
+                        retarget_only_from = (method, seed)
                     episodes[key].append(ep)
                 walls[method].append(r.get("suite_wall_s", r.get("wall_s", math.nan)))
                 if r.get("first_success"):
@@ -292,7 +295,7 @@ def _outcome(result: dict) -> str:
 
 def per_clip_table(out: Path, names: list[str], seeds: tuple[int, ...] = (0,)) -> str:
     """Per clip and method, each seed's outcome (frames to the first success, or termination@frame/length), the
-    seeds joined by `` / `` in the order given; Retarget-Only's from the first run of the first seed; a last row
+    seeds joined by `` / `` in the order given; Retarget-Only's from the first run found (it trains nothing); a last row
     counts each method's passes over its finished runs."""
     runs: dict[tuple[str, str], list[str]] = {}
     retarget_only: dict[str, str] = {}
@@ -306,7 +309,7 @@ def per_clip_table(out: Path, names: list[str], seeds: tuple[int, ...] = (0,)) -
                     continue
                 r = json.loads(f.read_text())
                 cells.append(_outcome(r))
-                if seed == seeds[0] and name not in retarget_only:
+                if name not in retarget_only:
                     ro = [e for e in r["report"].get("episodes", []) if e["method"] == "retarget_only"]
                     if ro:
                         e = ro[0]

@@ -169,3 +169,15 @@ def test_the_common_passes_table_averages_only_the_runs_every_method_passed(suit
     rows = {line.split("|")[1].strip(): line.split("|")[-2].strip() for line in text.splitlines()[4:]}
     # bimanual_b is left out: Retarget+Residual failed it, so ManipTrans's 100k there does not count
     assert rows == {"maniptrans": "200k", "retarget_residual": "600k"}
+
+
+def test_retarget_only_comes_from_a_later_seed_when_the_first_has_no_run(suite, tmp_path):
+    names = ["single_a", "bimanual_b"]
+    _write(suite.run_dir_of(tmp_path, "single_a", "maniptrans", 0), "maniptrans", True, False)
+    _write(suite.run_dir_of(tmp_path, "bimanual_b", "maniptrans", 1), "maniptrans", True, True)
+    _write(suite.run_dir_of(tmp_path, "bimanual_b", "maniptrans", 2), "maniptrans", True, True)
+    row = next(x for x in suite.table(tmp_path, names, seeds=(0, 1, 2)).splitlines() if x.startswith("| retarget_only"))
+    cells = [c.strip() for c in row.split("|")[2:]]
+    assert cells[0:2] == ["0", "0"] and cells[-5] == "2"
+    per_clip = suite.per_clip_table(tmp_path, names, seeds=(0, 1, 2)).splitlines()
+    assert per_clip[5].split("|")[2].strip() == "object@9"  # bimanual_b's, from seed 1
