@@ -206,6 +206,15 @@ def _mean(values: list[float]) -> float:
     return sum(values) / len(values) if values else math.nan
 
 
+def finished_runs(out: Path, name: str, seeds: tuple[int, ...]):
+    """Yield ``(method, seed, result)`` for every finished run of one clip, methods in :data:`METHODS` order."""
+    for method in METHODS:
+        for seed in seeds:
+            f = run_dir_of(out, name, method, seed) / "result.json"
+            if f.is_file():
+                yield method, seed, json.loads(f.read_text())
+
+
 def table(out: Path, names: list[str], suite: str = "capture", seeds: tuple[int, ...] = (0,)) -> str:
     """The summary table (one row per method) from every finished run under ``out/runs`` of ``seeds``: the SR
     counts every (sequence, seed) run; Retarget-Only, deterministic and without training, once per sequence (from the
@@ -218,24 +227,19 @@ def table(out: Path, names: list[str], suite: str = "capture", seeds: tuple[int,
         # the first run (of any method and seed) with the sequence's Retarget-Only rollout: it trains nothing, so
         # every run of the clip rolls out the same one
         retarget_only_from = None
-        for method in METHODS:
-            for seed in seeds:
-                f = run_dir_of(out, name, method, seed) / "result.json"
-                if not f.is_file():
-                    continue
-                r = json.loads(f.read_text())
-                if "retarget_floor" in r:
-                    floors.setdefault(name, r["retarget_floor"])
-                for ep in r["report"].get("episodes", []):
-                    key = ep["method"] if ep["method"] == "retarget_only" else method
-                    if key == "retarget_only":  # once per sequence (every transfer rolls it out)
-                        if retarget_only_from not in (None, (method, seed)):
-                            continue
-                        retarget_only_from = (method, seed)
-                    episodes[key].append(ep)
-                walls[method].append(r.get("suite_wall_s", r.get("wall_s", math.nan)))
-                if r.get("first_success"):
-                    to_success[method].append(r["first_success"]["frames"])
+        for method, seed, r in finished_runs(out, name, seeds):
+            if "retarget_floor" in r:
+                floors.setdefault(name, r["retarget_floor"])
+            for ep in r["report"].get("episodes", []):
+                key = ep["method"] if ep["method"] == "retarget_only" else method
+                if key == "retarget_only":  # once per sequence (every transfer rolls it out)
+                    if retarget_only_from not in (None, (method, seed)):
+                        continue
+                    retarget_only_from = (method, seed)
+                episodes[key].append(ep)
+            walls[method].append(r.get("suite_wall_s", r.get("wall_s", math.nan)))
+            if r.get("first_success"):
+                to_success[method].append(r["first_success"]["frames"])
     keys = ("E_r", "E_t", "E_j", "E_ft") + (("E_a",) if suite == "articulated" else ())
     lines = [
         f"transfer suite {suite} v{SUITES[suite][1]}: {len(names)} sequences, seeds {','.join(map(str, seeds))}",
@@ -300,22 +304,12 @@ def per_clip_table(out: Path, names: list[str], seeds: tuple[int, ...] = (0,)) -
     runs: dict[tuple[str, str], list[str]] = {}
     retarget_only: dict[str, str] = {}
     for name in names:
-        for method in METHODS:
-            cells = []
-            for seed in seeds:
-                f = run_dir_of(out, name, method, seed) / "result.json"
-                if not f.is_file():
-                    cells.append("-")
-                    continue
-                r = json.loads(f.read_text())
-                cells.append(_outcome(r))
-                if name not in retarget_only:
-                    ro = [e for e in r["report"].get("episodes", []) if e["method"] == "retarget_only"]
-                    if ro:
-                        e = ro[0]
-                        retarget_only[name] = "passed" if e["success"] else f"{e['failure']}@{e['failure_frame']}"
-            if any(c != "-" for c in cells):
-                runs[(name, method)] = cells
+        for method, seed, r in finished_runs(out, name, seeds):
+            runs.setdefault((name, method), ["-"] * len(seeds))[seeds.index(seed)] = _outcome(r)
+            ro = [e for e in r["report"].get("episodes", []) if e["method"] == "retarget_only"]
+            if ro and name not in retarget_only:
+                e = ro[0]
+                retarget_only[name] = "passed" if e["success"] else f"{e['failure']}@{e['failure_frame']}"
     methods = [m for m in METHODS if any((n, m) in runs for n in names)]
     lines = [
         f"per clip: frames to the first success or termination@frame/length, seeds {' / '.join(map(str, seeds))}",
@@ -340,18 +334,13 @@ def common_passes_table(out: Path, names: list[str], seeds: tuple[int, ...] = (0
     the main table averages each method over its own passes, which differ in number and difficulty."""
     passed: dict[str, dict[tuple[str, int], tuple[dict, int]]] = {}
     for name in names:
-        for method in METHODS:
-            for seed in seeds:
-                f = run_dir_of(out, name, method, seed) / "result.json"
-                if not f.is_file():
-                    continue
-                r = json.loads(f.read_text())
-                own = [e for e in r["report"].get("episodes", []) if e["method"] != "retarget_only"]
-                runs = passed.setdefault(method, {})
-                if r.get("first_success") and own and all(e["success"] for e in own):
-                    runs[(name, seed)] = (own, r["first_success"]["frames"])
-                else:
-                    runs.setdefault((name, seed), None)
+        for method, seed, r in finished_runs(out, name, seeds):
+            own = [e for e in r["report"].get("episodes", []) if e["method"] != "retarget_only"]
+            runs = passed.setdefault(method, {})
+            if r.get("first_success") and own and all(e["success"] for e in own):
+                runs[(name, seed)] = (own, r["first_success"]["frames"])
+            else:
+                runs.setdefault((name, seed), None)
     methods = [m for m in METHODS if m in passed]
     keys = {k for m in methods for k in passed[m]}
     common = sorted(k for k in keys if all(passed[m].get(k) for m in methods))
