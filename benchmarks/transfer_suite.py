@@ -285,12 +285,23 @@ def table(out: Path, names: list[str], suite: str = "capture", seeds: tuple[int,
     return "\n".join(lines)
 
 
+def _own_episodes(result: dict) -> list[dict]:
+    """A run's rollouts of its own method (every transfer also rolls out Retarget-Only)."""
+    return [e for e in result["report"].get("episodes", []) if e["method"] != "retarget_only"]
+
+
+def _passed(result: dict) -> bool:
+    """Whether a run reached a successful rollout of its own method."""
+    own = _own_episodes(result)
+    return bool(result.get("first_success")) and bool(own) and all(e["success"] for e in own)
+
+
 def _outcome(result: dict) -> str:
     """One run's cell in the per-clip table: frames to the first success (``389k``), or the kept policy's failure
     (``object@174/467``: its termination, frame and the clip's length; a bimanual clip's earliest)."""
     if result.get("first_success"):
         return f"{result['first_success']['frames'] / 1e3:.0f}k"
-    own = [e for e in result["report"].get("episodes", []) if e["method"] != "retarget_only"]
+    own = _own_episodes(result)
     failed = sorted((e for e in own if e["failure"]), key=lambda e: e["failure_frame"] or 0)
     if failed:
         return f"{failed[0]['failure']}@{failed[0]['failure_frame']}/{failed[0]['seq_len']}"
@@ -302,10 +313,14 @@ def per_clip_table(out: Path, names: list[str], seeds: tuple[int, ...] = (0,)) -
     seeds joined by `` / `` in the order given; Retarget-Only's from the first run found (it trains nothing); a last row
     counts each method's passes over its finished runs."""
     runs: dict[tuple[str, str], list[str]] = {}
+    passes: Counter = Counter()  # method -> passed runs
+    finished: Counter = Counter()  # method -> finished runs
     retarget_only: dict[str, str] = {}
     for name in names:
         for method, seed, r in finished_runs(out, name, seeds):
             runs.setdefault((name, method), ["-"] * len(seeds))[seeds.index(seed)] = _outcome(r)
+            passes[method] += _passed(r)
+            finished[method] += 1
             ro = [e for e in r["report"].get("episodes", []) if e["method"] == "retarget_only"]
             if ro and name not in retarget_only:
                 e = ro[0]
@@ -320,10 +335,7 @@ def per_clip_table(out: Path, names: list[str], seeds: tuple[int, ...] = (0,)) -
     for name in names:
         cells = [" / ".join(runs.get((name, m), ["-"] * len(seeds))) for m in methods]
         lines.append(f"| {name} | {retarget_only.get(name, '-')} | " + " | ".join(cells) + " |")
-    counts = []
-    for m in methods:
-        done = [c for n in names for c in runs.get((n, m), []) if c != "-"]
-        counts.append(f"{sum(c.endswith('k') or c == 'passed' for c in done)} of {len(done)}")
+    counts = [f"{passes[m]} of {finished[m]}" for m in methods]
     ro_done = list(retarget_only.values())
     lines.append(f"| passed | {ro_done.count('passed')} of {len(ro_done)} | " + " | ".join(counts) + " |")
     return "\n".join(lines)
@@ -332,15 +344,13 @@ def per_clip_table(out: Path, names: list[str], seeds: tuple[int, ...] = (0,)) -
 def common_passes_table(out: Path, names: list[str], seeds: tuple[int, ...] = (0,)) -> str:
     """Each method's errors and frames over only the (clip, seed) runs that every method with a run there passed:
     the main table averages each method over its own passes, which differ in number and difficulty."""
-    passed: dict[str, dict[tuple[str, int], tuple[dict, int]]] = {}
+    passed: dict[str, dict[tuple[str, int], tuple[list[dict], int] | None]] = {}  # method -> run -> (episodes, frames)
     for name in names:
         for method, seed, r in finished_runs(out, name, seeds):
-            own = [e for e in r["report"].get("episodes", []) if e["method"] != "retarget_only"]
-            runs = passed.setdefault(method, {})
-            if r.get("first_success") and own and all(e["success"] for e in own):
-                runs[(name, seed)] = (own, r["first_success"]["frames"])
-            else:
-                runs.setdefault((name, seed), None)
+            ok = _passed(r)
+            passed.setdefault(method, {})[(name, seed)] = (
+                (_own_episodes(r), r["first_success"]["frames"]) if ok else None
+            )
     methods = [m for m in METHODS if m in passed]
     keys = {k for m in methods for k in passed[m]}
     common = sorted(k for k in keys if all(passed[m].get(k) for m in methods))
