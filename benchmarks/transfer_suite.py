@@ -25,6 +25,11 @@ folder) and the SR counts every run.
 ``--long`` is the long protocol: 2M frames per run and no early stop (a stalled evaluation history often recovers
 later; the budget changes no schedule, so a run that succeeds within 500k succeeds at the same frame either way).
 
+``--budgets 250000,500000,1000000,2000000`` also prints each method's SR at those budgets, from the finished runs:
+a run with a budget ``B`` would have trained the same frames up to ``B`` and stopped at the same first success, so
+one ``--long`` run answers every smaller budget (the runs that ended on fewer frames without a success count at
+none larger).
+
 ``--suite articulated`` runs the articulated suite instead (issue #16: box lids, laptops, bottle caps; generated
 clips as npz, E_a in the table).
 
@@ -34,7 +39,7 @@ E_ft. Each transfer's ``result.json`` records it too (``retarget_floor``), and t
 
 Usage: python benchmarks/transfer_suite.py [--suite capture|articulated] [--out DIR] [--frames 500000] [--jobs 2]
     [--only single_2s,...] [--methods maniptrans,rl_only,retarget_residual] [--embodiment inspire] [--seeds 0,1]
-    [--full-budget] [--long] [--table-only [--per-clip] | --floor]
+    [--full-budget] [--long] [--table-only [--per-clip] [--budgets 250000,500000,1000000] | --floor]
 """
 
 from __future__ import annotations
@@ -369,6 +374,53 @@ def common_passes_table(out: Path, names: list[str], seeds: tuple[int, ...] = (0
     return "\n".join(lines)
 
 
+def _budget_label(frames: int) -> str:
+    return f"{frames / 1e6:g}M" if frames >= 1_000_000 else f"{frames / 1e3:g}k"
+
+
+def budget_table(out: Path, names: list[str], seeds: tuple[int, ...], budgets: list[int]) -> str:
+    """Each method's SR single / bimanual at smaller frame budgets, from the runs made with a larger one.
+
+    A run stops at its first success, and the budget changes no schedule (curriculum horizons count steps, the
+    learning rate follows the KL), so a run with budget ``B`` would have trained the same frames up to ``B``: it
+    passes at ``B`` when it passed with its first success within ``B`` frames, and fails at ``B`` when it passed
+    later or failed after training at least ``B`` frames. A run that ended on less than ``B`` frames without a
+    success (the early stop of the default protocol) has no outcome at ``B`` and is left out of that column; the
+    ``runs`` row of each method says how many were counted.
+    """
+    outcome: dict[str, dict[int, list[tuple[bool, bool]]]] = {}  # method -> budget -> [(bimanual, passed)]
+    for name in names:
+        for method, _seed, r in finished_runs(out, name, seeds):
+            own = _own_episodes(r)
+            if not own:
+                continue
+            bimanual, ok = own[0]["bimanual"], _passed(r)
+            first = r["first_success"]["frames"] if ok else None
+            for b in budgets:
+                if ok or r.get("frames", 0) >= b:
+                    outcome.setdefault(method, {}).setdefault(b, []).append((bimanual, ok and first <= b))
+    labels = [_budget_label(b) for b in budgets]
+    lines = [
+        f"SR single / bimanual (%) at frame budgets up to the runs' own, seeds {','.join(map(str, seeds))} "
+        "(a run passes at a budget when its first success came within it)",
+        "",
+        "| method | " + " | ".join(labels) + " | runs at each budget |",
+        "|---|" + "---:|" * len(budgets) + "---|",
+    ]
+
+    def sr(group: list[bool]) -> str:
+        return f"{100 * sum(group) / len(group):.0f}" if group else "-"
+
+    for method in (m for m in METHODS if m in outcome):
+        cells, counts = [], []
+        for b in budgets:
+            runs = outcome[method].get(b, [])
+            cells.append(f"{sr([p for bi, p in runs if not bi])} / {sr([p for bi, p in runs if bi])}")
+            counts.append(str(len(runs)))
+        lines.append(f"| {method} | " + " | ".join(cells) + f" | {' / '.join(counts)} |")
+    return "\n".join(lines)
+
+
 def floor_table(clips: Path, names: list[str], embodiment: str, overrides: list[str]) -> str:
     """Per clip, the kinematic retargeting's E_j and E_ft (cm, all frames, every hand; no physics), through the
     transfers' own data config (``data=tracks`` with its preprocessing, the fingertips pressed as they are)."""
@@ -431,6 +483,12 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         help="also print each clip's outcome per method and seed (frames or failure), and the errors over "
         "the runs every method passed",
     )
+    ap.add_argument(
+        "--budgets",
+        default="",
+        help="comma-separated frame budgets (e.g. 250000,500000,1000000,2000000): also print each method's SR at "
+        "each, from the finished runs' frames to their first success",
+    )
     ap.add_argument("--floor", action="store_true", help="print each clip's kinematic retargeting errors; no training")
     ap.add_argument("overrides", nargs="*", help="extra Hydra overrides for every run (e.g. sim.impratio=10)")
     args = ap.parse_args(argv)
@@ -459,6 +517,12 @@ def main() -> None:
         raise SystemExit(f"--seeds {args.seeds!r}: expected comma-separated integers, e.g. 0,1,2") from None
     if not seeds or min(seeds) < 0:
         raise SystemExit(f"--seeds {args.seeds!r}: expected at least one seed, none negative")
+    try:
+        budgets = sorted({int(float(x)) for x in args.budgets.split(",") if x.strip()})
+    except ValueError:
+        raise SystemExit(f"--budgets {args.budgets!r}: expected comma-separated frame counts, e.g. 5e5,2e6") from None
+    if budgets and budgets[0] <= 0:
+        raise SystemExit(f"--budgets {args.budgets!r}: frame budgets must be positive")
     args.out.mkdir(parents=True, exist_ok=True)
     if args.floor:
         if args.suite != "capture":
@@ -477,6 +541,9 @@ def main() -> None:
         print(per_clip_table(args.out, names, seeds))
         print()
         print(common_passes_table(args.out, names, seeds))
+    if budgets:
+        print()
+        print(budget_table(args.out, names, seeds, budgets))
 
 
 if __name__ == "__main__":

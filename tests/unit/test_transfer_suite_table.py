@@ -181,3 +181,22 @@ def test_retarget_only_comes_from_a_later_seed_when_the_first_has_no_run(suite, 
     assert cells[0:2] == ["0", "0"] and cells[-5] == "2"
     per_clip = suite.per_clip_table(tmp_path, names, seeds=(0, 1, 2)).splitlines()
     assert per_clip[5].split("|")[2].strip() == "object@9"  # bimanual_b's, from seed 1
+
+
+def test_the_budget_table_counts_a_run_at_each_budget_it_reached(suite, tmp_path):
+    """At budget B a run passes when its first success came within B frames; a failure counts at the budgets it
+    trained through, and a run that stopped short of B without a success is left out of B's column."""
+    names = ["single_a", "single_b", "single_c", "bimanual_d"]
+    _write(suite.run_dir_of(tmp_path, "single_a", "maniptrans", 0), "maniptrans", True, False, 200_000)
+    _write(suite.run_dir_of(tmp_path, "single_b", "maniptrans", 0), "maniptrans", True, False, 600_000)
+    _write(suite.run_dir_of(tmp_path, "single_c", "maniptrans", 0), "maniptrans", False, False)
+    _write(suite.run_dir_of(tmp_path, "bimanual_d", "maniptrans", 0), "maniptrans", False, True)
+    for name, frames in (("single_c", 2_000_000), ("bimanual_d", 300_000)):  # trained frames of the failures
+        f = suite.run_dir_of(tmp_path, name, "maniptrans", 0) / "result.json"
+        f.write_text(json.dumps({**json.loads(f.read_text()), "frames": frames}))
+    text = suite.budget_table(tmp_path, names, (0,), [250_000, 500_000, 1_000_000])
+    assert "| 250k | 500k | 1M |" in text
+    row = next(line for line in text.splitlines() if line.startswith("| maniptrans "))
+    cells = [c.strip() for c in row.split("|")[2:-1]]
+    # 250k: a of a, b, c single; d's failure at 300k frames counts; 500k and 1M: d stopped short, left out
+    assert cells == ["33 / 0", "33 / -", "67 / -", "4 / 3 / 3"]
