@@ -12,6 +12,9 @@ replay must end in the env's final state bit for bit, or the script stops. Colum
   (the cheaper motion of hands that neither move their fingers nor restart);
 - ``env frames/s`` and ``env/raw``: our env (observations, rewards, terminations, resets, TensorDicts) over the
   replay; ``overhead``: the env's time per frame beyond the replay's physics (ms);
+- ``in-run``: the share of the env's own run spent inside the physics calls (``batch.step``, ``reset``,
+  ``forward``), timed in that run: env/raw without the replay's second run, which a VM whose speed drifts from
+  minute to minute may run faster or slower;
 - ``resets/frame``: envs reset per frame (with zero actions most episodes fail at the first check);
 - ``MB/env``: resident memory per env.
 
@@ -100,24 +103,26 @@ def main() -> None:
     )
     print(
         f"{'num_envs':>9}{'raw frames/s':>14}{'raw fixed-ctrl':>16}{'env frames/s':>14}{'env/raw':>9}"
-        f"{'overhead ms':>13}{'resets/frame':>14}{'MB/env':>8}"
+        f"{'in-run':>8}{'overhead ms':>13}{'resets/frame':>14}{'MB/env':>8}"
     )
     for n in args.num_envs:
         before = rss_mb()
         env = make_env(emb, seq, sim, args.task, n, not args.no_terminations, args.compile)
         per_env = (rss_mb() - before) / n
         run_env(env, 4)  # warm-up (and compilation with --compile)
-        env_s, raw_s, fixed_s, resets = [], [], [], 0
+        env_s, raw_s, fixed_s, in_run, resets = [], [], [], [], 0
         for _ in range(args.repeats):
             seconds, resets, recorder = run_env(env, args.frames)
             env_s.append(seconds)
+            in_run.append(recorder.physics_s / seconds)
             raw_s.append(replay_seconds(env.scene.model, recorder, threads, env.backend.qpos.numpy()))
             fixed_s.append(fixed_ctrl_seconds(env.scene.model, recorder, threads, args.frames, sim.substeps))
         frames = n * args.frames
         env_t, raw_t, fixed_t = (statistics.median(x) for x in (env_s, raw_s, fixed_s))
         print(
             f"{n:>9}{frames / raw_t:>14,.0f}{frames / fixed_t:>16,.0f}{frames / env_t:>14,.0f}"
-            f"{raw_t / env_t:>9.2f}{(env_t - raw_t) / args.frames * 1e3:>13.2f}{resets / args.frames:>14.1f}"
+            f"{raw_t / env_t:>9.2f}{statistics.median(in_run):>8.2f}{(env_t - raw_t) / args.frames * 1e3:>13.2f}"
+            f"{resets / args.frames:>14.1f}"
             f"{per_env:>8.3f}"
         )
         del env

@@ -18,18 +18,45 @@ import numpy as np
 STAGE = mujoco.mjtStage
 
 
+class _TimedBatch:
+    """A ``mujoco.batch.Batch`` whose ``step``, ``reset`` and ``forward`` add their wall time to ``recorder``."""
+
+    TIMED = ("step", "reset", "forward")
+
+    def __init__(self, batch, recorder):
+        self._batch, self._recorder = batch, recorder
+
+    def __getattr__(self, name):
+        attr = getattr(self._batch, name)
+        if name not in self.TIMED:
+            return attr
+
+        def timed(*args, **kwargs):
+            t = time.perf_counter()
+            try:
+                return attr(*args, **kwargs)
+            finally:
+                self._recorder.physics_s += time.perf_counter() - t
+
+        return timed
+
+
 class PhysicsRecorder:
     """While entered, log the backend's ``step``, ``reset``, ``set_gravity``, ``set_geom_friction`` and
-    ``set_body_wrench`` calls (with copies of the controls per step and of the new states per reset).
+    ``set_body_wrench`` calls (with copies of the controls per step and of the new states per reset), and time
+    the physics inside them.
 
     Attributes:
         start: ``(qpos, qvel, ctrl, gravity, friction, xfrc_applied)`` on entering.
         log: the calls, in order.
         steps: env-batch control steps recorded (each one ``nsub`` physics steps of every simulation).
+        physics_s: seconds spent inside the batch's ``step``, ``reset`` and ``forward`` while recording: the
+            physics of the run itself, measured in the same run as the env (a replay on a fresh batch comes
+            later, when a VM whose speed drifts may run faster or slower).
     """
 
     def __init__(self, backend):
-        self.backend, self.log, self.steps, self.start = backend, [], 0, None
+        self.backend, self.log, self.steps, self.start, self.physics_s = backend, [], 0, None, 0.0
 
     def __enter__(self) -> PhysicsRecorder:
         b = self.backend
@@ -69,11 +96,13 @@ class PhysicsRecorder:
         for k, fn in zip(calls, (step, reset, set_gravity, set_geom_friction, set_body_wrench), strict=True):
             if k in self._orig:
                 setattr(b, k, fn)
+        b.batch = _TimedBatch(batch, self)
         return self
 
     def __exit__(self, *exc) -> None:
         for k, fn in self._orig.items():
             setattr(self.backend, k, fn)
+        self.backend.batch = self.backend.batch._batch
 
 
 def replay_seconds(model: mujoco.MjModel, recorder: PhysicsRecorder, threads: int, final_qpos: np.ndarray) -> float:

@@ -8,6 +8,8 @@ bit for bit). Columns:
 - ``train frames/s``: frames trained per second of the training loop (collection and updates);
 - ``raw frames/s``: the replay, physics only: the floor for this scene, env count and thread budget;
 - ``train/raw``: the headline ratio (issue #15's targets: >= 0.4 single-hand residual, >= 0.35 bimanual, ppo_cpu);
+- ``in-run``: the same ratio against the physics timed inside the training run itself (its ``batch.step``,
+  ``reset`` and ``forward`` calls), free of the speed drift of a VM between the run and its replay;
 - ``simulation``, ``inference``, ``update``: shares of the training loop's wall time (physics and env code, policy
   inference while collecting, PPO update with GAE).
 
@@ -80,11 +82,12 @@ def run(
         result = train(TrainingRun(env, policy, algo, collector, logger, stage_cfg, run_dir, meta))
     seconds = replay_seconds(env.scene.model, recorder, threads, env.backend.qpos.numpy())
     result["raw_frames_per_s"] = recorder.steps * env.cfg.num_envs / seconds
+    result["in_run_raw_frames_per_s"] = recorder.steps * env.cfg.num_envs / recorder.physics_s
     return result
 
 
 HEADER = (
-    f"{'task':>9}{'network':>9}{'train frames/s':>16}{'raw frames/s':>14}{'train/raw':>11}"
+    f"{'task':>9}{'network':>9}{'train frames/s':>16}{'raw frames/s':>14}{'train/raw':>11}{'in-run':>8}"
     f"{'simulation':>12}{'inference':>11}{'update':>9}"
 )
 
@@ -95,12 +98,12 @@ def figures(result: dict) -> dict[str, float]:
     total = sum(t.values()) or 1.0
     fps, raw = result["frames_per_s"], result["raw_frames_per_s"]
     shares = {k: t[k] / total for k in ("simulation", "inference", "update")}
-    return {"fps": fps, "raw": raw, "ratio": fps / raw, **shares}
+    return {"fps": fps, "raw": raw, "ratio": fps / raw, "in_run": fps / result["in_run_raw_frames_per_s"], **shares}
 
 
 def row(task: str, net: str, f: dict[str, float], prefix: str = "") -> str:
     return (
-        f"{prefix}{task:>9}{net:>9}{f['fps']:>16,.0f}{f['raw']:>14,.0f}{f['ratio']:>11.2f}"
+        f"{prefix}{task:>9}{net:>9}{f['fps']:>16,.0f}{f['raw']:>14,.0f}{f['ratio']:>11.2f}{f['in_run']:>8.2f}"
         f"{f['simulation']:>12.0%}{f['inference']:>11.0%}{f['update']:>9.0%}"
     )
 
