@@ -6,6 +6,11 @@ observation, reward and termination terms run. Actions per hand (REFERENCE.md se
 so that imitator + residual may sum); joint targets ``lo + (a + 1)/2 (hi - lo)`` and the wrist commands pass
 through a moving average (alpha 0.4). Bimanual actions are ``[right wrist, right joints, left wrist, left
 joints]``. A diverging simulation is terminated, counted in ``("info", "diverged")`` and reset next time.
+
+Steps and resets run under ``torch.inference_mode``: their few hundred small tensor ops skip autograd's
+bookkeeping (6-7% of the env's time beside the physics, at 128 single-hand and 256 bimanual envs). What they
+return are inference tensors: read them, stack or copy them (TorchRL's collectors and ``rollout`` do) as any
+tensor; modify one in place only inside ``torch.inference_mode()``, or clone it first.
 """
 
 from __future__ import annotations
@@ -405,6 +410,7 @@ class TrackingEnv(EnvBase):
             ctrl[ids[:, None], r.joint_act_cols] = self.joint_target[ids].view(K, -1).to(ctrl)
             ctrl[ids[:, None], r.wrist_act_cols] = self.wrist_cmd[ids].view(K, -1).to(ctrl)
 
+    @torch.inference_mode()
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
         if tensordict is not None and "_reset" in tensordict.keys():
             mask = tensordict["_reset"].reshape(-1)
@@ -426,6 +432,7 @@ class TrackingEnv(EnvBase):
         out.update({"done": false, "terminated": false.clone(), "truncated": false.clone()})
         return out
 
+    @torch.inference_mode()
     def maybe_reset(self, tensordict: TensorDictBase) -> TensorDictBase:
         """Reset the envs that are done, after a step (TorchRL's collectors call it from ``step_and_maybe_reset``).
 
@@ -498,6 +505,7 @@ class TrackingEnv(EnvBase):
         wrench = self.task.object_assist(self.state, self.bank.unpack(rows), self.object_inertia, self.obs_ctx.gravity)
         self.backend.set_body_wrench(bodies, scale * wrench)
 
+    @torch.inference_mode()
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         self._apply_curriculum()
         self._apply_action(tensordict["action"])

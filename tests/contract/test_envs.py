@@ -162,3 +162,24 @@ def test_noiseless_start_states_come_from_their_table_unchanged():
     noisy = make_env("inspire", ("right",), "imitator", num_envs=4)
     noisy.reset()
     assert noisy._start_table is None
+
+
+def test_the_env_steps_in_inference_mode_and_a_collected_batch_still_trains():
+    """Steps return inference tensors (no autograd bookkeeping); TorchRL's collector copies them into ordinary
+    tensors, which a network can train on, and a partial reset through TorchRL outside inference mode works."""
+    from torchrl.collectors import Collector
+
+    env = make_env("inspire", ("right",), "residual", num_envs=4)
+    td = env.reset()
+    td["action"] = torch.zeros(4, env.action_dim)
+    step, root = env.step_and_maybe_reset(td)
+    assert step["next", "observation", "proprio"].is_inference() and root["observation", "proprio"].is_inference()
+    env.reset(root.clone().set("_reset", torch.tensor([True, False, True, False])[:, None]))
+    collector = Collector(env, None, frames_per_batch=8, total_frames=8)
+    batch = next(iter(collector))
+    collector.shutdown()
+    obs = batch["next", "observation", "proprio"]
+    assert not obs.is_inference() and obs.shape[:2] == (4, 2)
+    net = torch.nn.Linear(obs.shape[-1], 1)
+    net(obs).sum().backward()
+    assert net.weight.grad is not None and torch.isfinite(net.weight.grad).all()
