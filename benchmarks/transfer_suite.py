@@ -386,7 +386,7 @@ def budget_table(out: Path, names: list[str], seeds: tuple[int, ...], budgets: l
     passes at ``B`` when it passed with its first success within ``B`` frames, and fails at ``B`` when it passed
     later or failed after training at least ``B`` frames. A run that ended on less than ``B`` frames without a
     success (the early stop of the default protocol) has no outcome at ``B`` and is left out of that column; the
-    ``runs`` row of each method says how many were counted.
+    last column says how many runs each budget counted.
     """
     outcome: dict[str, dict[int, list[tuple[bool, bool]]]] = {}  # method -> budget -> [(bimanual, passed)]
     for name in names:
