@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 
 import torch
@@ -32,6 +33,37 @@ def aligned_init(hand: Hand, seq: Sequence, side: str) -> HandInit:
     h = seq.hands[side]
     pos, quat = hand.root_pose_from_wrist(h.wrist_pos, h.wrist_quat)
     return HandInit(pos, quat, hand.default_pose().expand(seq.num_frames, -1).clone())
+
+
+class PackedRows(Mapping):
+    """Named views ``{field: (N, ...)}`` of packed reference rows ``(N, D)`` (:meth:`ReferenceBank.unpack`), made
+    when first read: a step's terms read about half the fields, and each view is two small ops.
+
+    Args:
+        rows: ``(N, D)`` packed rows.
+        layout: ``{field: (first column, end column, shape of one row's value)}``.
+    """
+
+    __slots__ = ("_rows", "_layout", "_views")
+
+    def __init__(self, rows: torch.Tensor, layout: dict[str, tuple[int, int, tuple[int, ...]]]):
+        self._rows, self._layout, self._views = rows, layout, {}
+
+    def __getitem__(self, key: str) -> torch.Tensor:
+        view = self._views.get(key)
+        if view is None:
+            a, b, shape = self._layout[key]
+            view = self._views[key] = self._rows[:, a:b].view(self._rows.shape[0], *shape)
+        return view
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._layout)
+
+    def __len__(self) -> int:
+        return len(self._layout)
+
+    def __contains__(self, key: object) -> bool:
+        return key in self._layout
 
 
 #: per-frame fields of the packed table: what the tracking terms read (``root_*``: the robot-root targets) and what a
@@ -209,10 +241,11 @@ class ReferenceBank:
             self._build_table()
         return self._table
 
-    def unpack(self, rows: torch.Tensor) -> dict[str, torch.Tensor]:
-        """Views ``{field: (N, ...)}`` of packed rows ``(N, D)`` from :meth:`lookup`."""
-        N = rows.shape[0]
-        return {k: rows[:, a:b].view(N, *shape) for k, (a, b, shape) in self._layout.items()}
+    def unpack(self, rows: torch.Tensor) -> PackedRows:
+        """Views ``{field: (N, ...)}`` of packed rows ``(N, D)`` from :meth:`lookup` (made as they are read)."""
+        if self._table is None:
+            self._build_table()  # it fixes the layout
+        return PackedRows(rows, self._layout)
 
     @property
     def num_sequences(self) -> int:
@@ -232,7 +265,7 @@ class ReferenceBank:
             ``{field: (N, ...)}``: :data:`FRAME_FIELDS` (and :data:`OBJECT_FIELDS` with objects,
             :data:`ARTICULATION_FIELDS` with articulated ones), plus ``extra``.
         """
-        out = self.unpack(self.lookup(seq, t))
+        out = dict(self.unpack(self.lookup(seq, t)))
         tc = torch.minimum(t, self.length[seq] - 1)
         out.update({k: getattr(self, k)[seq, tc].to(TERM_DTYPE) for k in extra})
         return out

@@ -34,10 +34,11 @@ from maniptrans.envs.curriculum import GRAVITY, OBJECT_FRICTION, Curriculum
 from maniptrans.envs.object_assist import OBJECT_ASSIST
 from maniptrans.envs.observations import ObsContext
 from maniptrans.envs.reference import HandInit, ReferenceBank
+from maniptrans.envs.reset_cache import RowCache
 from maniptrans.envs.rewards import RewardContext
 from maniptrans.envs.start_frames import StartFrames
-from maniptrans.envs.state import TERM_DTYPE, SimState, StateReader
-from maniptrans.envs.step_terms import StepTerms, observation_groups, tracking_errors
+from maniptrans.envs.state import CONSTANT_FIELDS, TERM_DTYPE, SimState, StateReader
+from maniptrans.envs.step_terms import STATE_FIELDS, StepTerms, observation_groups, tracking_errors
 from maniptrans.envs.tasks import Task, build_task, resolve_task_node, with_articulation_terms
 from maniptrans.geometry import quat_apply, quat_conj, quat_mul, rotvec_to_quat
 from maniptrans.sim import backend_class
@@ -47,24 +48,55 @@ from maniptrans.sim.scene import build_scene
 RESET_INFO_KEYS = ("frame", "sequence", "joint_error", "tip_error", "object_pos_error", "object_rot_error")
 #: the most float64 values of the table of noiseless start states (qpos and qvel of every reference frame: 128 MB)
 START_TABLE_MAX = 2**24
+#: the ``info`` entries of the tracking errors' columns (see :func:`~maniptrans.envs.step_terms.tracking_errors`)
+ERROR_KEYS = ("joint_error", "tip_error", "object_pos_error", "object_rot_error", "articulation_error")
+#: the most values each of the per-frame reset caches holds (float32: 32 MB); with more frames they stay off
+RESET_CACHE_MAX = 2**23
+#: the state fields a reset cache holds (the constant ones come from the env's state)
+RESET_CACHED_FIELDS = tuple(k for k in STATE_FIELDS if k not in CONSTANT_FIELDS)
 GROUP_ORDER = ("thumb_tip", "index_tip", "middle_tip", "ring_tip", "pinky_tip", "level_1", "level_2")
 
 
-def _merged_rows(root: TensorDictBase, rows: TensorDictBase | None, ids: torch.Tensor) -> TensorDict:
+def _merged_rows(
+    root: TensorDictBase,
+    rows: TensorDictBase | None,
+    ids: torch.Tensor,
+    split: dict[str, tuple[torch.Tensor, tuple[torch.Tensor, ...]]] | None = None,
+) -> TensorDict:
     """A copy of ``root`` ``(N,)`` with rows ``ids`` replaced: by the entries of ``rows`` ``(K,)`` where it has them,
     else by zeros. Built leaf by leaf without validation (``TensorDict._new_unsafe``, as TorchRL builds its own): the
     shapes are the env's own; 0.4 ms against 0.6 ms through ``TensorDict.apply`` for the 41 entries of the bimanual
-    residual task."""
+    residual task.
+
+    Args:
+        root: the entries to copy.
+        rows: the replacement rows (None: zeros).
+        ids: ``(K,)`` the rows to replace.
+        split: ``{key: (whole (N, C), its C column views)}``: an entry of ``root`` whose leaves are exactly those
+            views (the step's reward terms) and that gets zeros is merged with one op on ``whole``.
+    """
     out = {}
     for key, value in root.items():
         fresh = None if rows is None else rows.get(key, None)
         if isinstance(value, TensorDictBase):
-            out[key] = _merged_rows(value, fresh, ids)
+            whole, columns = (split or {}).get(key, (None, ()))
+            if fresh is None and whole is not None and _leaves_are(value, columns):
+                zeroed = whole.index_fill(0, ids, 0).split(1, -1)
+                out[key] = TensorDict._new_unsafe(
+                    dict(zip(value.keys(), zeroed, strict=True)), batch_size=root.batch_size
+                )
+            else:
+                out[key] = _merged_rows(value, fresh, ids)
         elif fresh is None:
             out[key] = value.index_fill(0, ids, 0)
         else:
             out[key] = value.index_copy(0, ids, fresh.to(value.dtype))
     return TensorDict._new_unsafe(out, batch_size=root.batch_size, device=root.device)
+
+
+def _leaves_are(td: TensorDictBase, leaves: tuple[torch.Tensor, ...]) -> bool:
+    """Whether the leaves of ``td`` are the tensors ``leaves`` themselves, in order (no nesting)."""
+    return len(td.keys()) == len(leaves) and all(a is b for a, b in zip(td.values(), leaves, strict=True))
 
 
 class TrackingEnv(EnvBase):
@@ -230,6 +262,18 @@ class TrackingEnv(EnvBase):
         self._start_table: tuple[torch.Tensor, ...] | None = None
         self._next_key = torch.zeros(N, dtype=torch.long)  # its (sequence, frame), as seq * stride + frame
         self._key_stride = int(self.bank.length.max()) + 2
+        m = self.scene.model
+        #: whether a reset puts an env into a state fixed by its start frame (no noise, the table of them fits)
+        self._fixed_starts = not (self.cfg.training and self.task.init_noise) and (
+            len(self.bank.table()) * (m.nq + m.nv) <= START_TABLE_MAX
+        )
+        #: per reference-table row: the state read after a reset there, and that reset's outputs (observation
+        #: groups, tracking errors; they show gravity, so they are forgotten when the curriculum changes it)
+        self._reset_states = RowCache(len(self.bank.table()), RESET_CACHE_MAX)
+        self._reset_outputs = RowCache(len(self.bank.table()), RESET_CACHE_MAX)
+        self._reset_table_rows: torch.Tensor | None = None  # the table rows of the envs reset last
+        #: the reward terms ``(N, T)`` of the last step and the column views its output holds
+        self._emitted_terms: tuple[torch.Tensor | None, tuple[torch.Tensor, ...]] = (None, ())
         self.starts = StartFrames(
             self.bank.length,
             self.cfg.start_fraction,
@@ -313,6 +357,10 @@ class TrackingEnv(EnvBase):
     def _reset_envs(self, ids: torch.Tensor) -> SimState | None:
         """Reference state initialisation of envs ``ids``: a random sequence and start frame (training).
 
+        Without noise the envs start in the state their frame always gives: it comes from a table of start states
+        (qpos, qvel, joint targets), and after a frame's first use the state read after the reset comes from
+        :attr:`_reset_states` (:mod:`~maniptrans.envs.reset_cache`) instead of a gather from the backend.
+
         Returns:
             The state of the reset envs (rows ``ids``), or None when there are none.
         """
@@ -327,27 +375,34 @@ class TrackingEnv(EnvBase):
             self.t[ids] = 0
         self.steps[ids] = 0
         rows = self.bank.row_ids(self.seq[ids], self.t[ids])  # the reference frames the episodes start at
-        start = self.bank.unpack(self.bank.table().index_select(0, rows))
-        noise = self.cfg.training and self.task.init_noise
-        m = self.scene.model
-        if noise or len(self.bank.table()) * (m.nq + m.nv) > START_TABLE_MAX:
-            qpos, qvel, q = self._start_states(start, noise)
-        else:  # the same states every time: looked up in a table of them (4 ops instead of 20)
+        table = self.bank.table()
+        partial = self.state is not None and K < self.cfg.num_envs
+        cached = None
+        if self._fixed_starts:  # the same states every time: looked up in a table of them (4 ops instead of 20)
             if self._start_table is None:
-                self._start_table = self._start_states(self.bank.unpack(self.bank.table()), noise=False)
+                self._start_table = self._start_states(self.bank.unpack(table), noise=False)
             qpos, qvel, q = (x.index_select(0, rows) for x in self._start_table)
+            cached = self._reset_states.get(rows) if partial else None
+        else:
+            noise = self.cfg.training and self.task.init_noise
+            qpos, qvel, q = self._start_states(self.bank.unpack(table.index_select(0, rows)), noise)
         self.joint_target[ids] = q
         self.wrist_cmd[ids] = 0.0
         self.no_contact[ids] = 0
         self.backend.reset(ids, qpos, qvel)
         self._write_ctrl(ids)
         self.needs_reset[ids] = False
-        # read the reset envs only; their body-point velocities start at the reference ones
-        r = self.reader
-        new = r.read(self.backend, None, ids)
-        new.points_vel = start["points_vel"].clone()
-        if self.state is None or len(ids) == self.cfg.num_envs:
-            self.state = new if len(ids) == self.cfg.num_envs else r.read(self.backend, None)
+        self._reset_table_rows = rows
+        if cached is not None:
+            constants = {k: getattr(self.state, k) for k in CONSTANT_FIELDS}
+            new = SimState(**dict(zip(RESET_CACHED_FIELDS, cached, strict=True)), **constants)
+        else:  # read the reset envs only; their body-point velocities start at the reference ones
+            new = self.reader.read(self.backend, None, ids)
+            new.points_vel = self.bank.unpack(table.index_select(0, rows))["points_vel"].clone()
+            if self._fixed_starts and partial:
+                self._reset_states.put(rows, tuple(getattr(new, k) for k in RESET_CACHED_FIELDS))
+        if not partial:
+            self.state = new if K == self.cfg.num_envs else self.reader.read(self.backend, None)
             self.prev_points = self.state.points.clone()
         else:
             self.state.set_rows(ids, new)
@@ -456,7 +511,8 @@ class TrackingEnv(EnvBase):
         if len(ids) == 0:
             return tensordict
         new = self._reset_envs(ids)
-        return _merged_rows(tensordict, self._reset_rows(ids, new), ids)  # new tensors, the input untouched
+        # new tensors, the input untouched
+        return _merged_rows(tensordict, self._reset_rows(ids, new), ids, {"reward_terms": self._emitted_terms})
 
     # ------------------------------------------------------------------ step
     def _apply_action(self, action: torch.Tensor) -> None:
@@ -479,11 +535,13 @@ class TrackingEnv(EnvBase):
         scales = (round(c.value(GRAVITY) * 64) / 64, round(c.value(OBJECT_FRICTION) * 64) / 64)
         if scales == self._applied_scales:
             return
-        self._applied_scales = scales
+        before, self._applied_scales = self._applied_scales, scales
         gravity, friction = scales
         g = torch.tensor([0.0, 0.0, -9.81 * gravity], dtype=torch.float64).expand(self.cfg.num_envs, 3)
         self.backend.set_gravity(g)
         self.obs_ctx.gravity = torch.full((self.cfg.num_envs,), 9.81 * gravity, dtype=TERM_DTYPE)
+        if before is None or before[0] != gravity:
+            self._reset_outputs.clear()  # they show the gravity
         if len(self.object_geoms):
             f = (self.object_friction * friction).expand(self.cfg.num_envs, -1)
             self.backend.set_geom_friction(self.object_geoms, f)
@@ -568,11 +626,19 @@ class TrackingEnv(EnvBase):
 
     def _reset_rows(self, ids: torch.Tensor, state: SimState) -> TensorDict:
         """The outputs of envs ``ids`` just reset (state ``state``, ``K`` rows): their observations and the entries
-        of :data:`RESET_INFO_KEYS`, from one call of the step terms' reset function (compiled with ``env.compile``)."""
+        of :data:`RESET_INFO_KEYS`, from one call of the step terms' reset function (compiled with ``env.compile``),
+        or, for start frames used before at this gravity, from :attr:`_reset_outputs`."""
         next_rows = self.next_reference_rows(ids)
         self._keep_next_rows(next_rows, ids)
-        ref_rows = self.bank.lookup(self.seq[ids], self.t[ids])
-        groups, errors = self.step_terms.reset_terms(state, ref_rows, next_rows, self.obs_ctx.gravity[ids])
+        rows = self._reset_table_rows
+        cached = self._reset_outputs.get(rows) if self._fixed_starts else None
+        if cached is None:
+            ref_rows = self.bank.lookup(self.seq[ids], self.t[ids])
+            groups, errors = self.step_terms.reset_terms(state, ref_rows, next_rows, self.obs_ctx.gravity[ids])
+            if self._fixed_starts:
+                self._reset_outputs.put(rows, (*groups, errors))
+        else:
+            *groups, errors = cached
         obs = dict(zip(self.task.observations, groups, strict=True))
         return self._reset_output(obs, ids, state, errors)
 
@@ -591,20 +657,14 @@ class TrackingEnv(EnvBase):
         zeros = torch.zeros(len(t), 1, dtype=torch.bool)
         if errors is None:  # tracking errors (m, rad) at the current frame
             errors = tracking_errors(state, self.reference(t, seq), bool(self.num_objects), bool(self.num_articulated))
-        counters = torch.stack([t, self.steps[rows], seq], -1)  # a copy: the env's counters change in place
+        # a copy: the env's counters change in place; split: one op for the (K, 1) columns
+        counters = torch.stack([t, self.steps[rows], seq], -1).split(1, -1)
         info = {
             "reached_end": zeros if reached_end is None else reached_end[:, None],
             "diverged": zeros if diverged is None else diverged[:, None],
-            "frame": counters[:, 0:1],
-            "episode_steps": counters[:, 1:2],
-            "sequence": counters[:, 2:3],
-            "joint_error": errors[:, 0:1],
-            "tip_error": errors[:, 1:2],
-            "object_pos_error": errors[:, 2:3],
-            "object_rot_error": errors[:, 3:4],
+            **dict(zip(("frame", "episode_steps", "sequence"), counters, strict=True)),
+            **dict(zip(ERROR_KEYS, errors.split(1, -1), strict=False)),  # the fifth with articulated objects
         }
-        if self.num_articulated:
-            info["articulation_error"] = errors[:, 4:5]
         for k in self.task.terminations:
             info[f"fail_{k}"] = zeros if fails is None else fails[k][:, None]
         return info
@@ -614,7 +674,8 @@ class TrackingEnv(EnvBase):
         N = self.cfg.num_envs
         info = self._info(slice(None), self.state, errors, reached_end, diverged, fails)
         terms = terms.float()
-        columns = {k: terms[:, i : i + 1] for i, k in enumerate(self.reward_term_names)}
+        self._emitted_terms = (terms, terms.split(1, -1))  # maybe_reset merges them in one op while they are there
+        columns = dict(zip(self.reward_term_names, self._emitted_terms[1], strict=True))
         return TensorDict(
             {
                 "observation": TensorDict(obs, batch_size=[N]),

@@ -183,3 +183,51 @@ def test_the_env_steps_in_inference_mode_and_a_collected_batch_still_trains():
     net = torch.nn.Linear(obs.shape[-1], 1)
     net(obs).sum().backward()
     assert net.weight.grad is not None and torch.isfinite(net.weight.grad).all()
+
+
+def test_resets_from_the_frame_caches_match_resets_computed_afresh():
+    """Twin residual envs, one without its per-frame reset caches: random actions with many resets give the same
+    steps and roots bit for bit, while the caches served most resets (states) and some outputs (they are forgotten
+    whenever the gravity curriculum moves)."""
+    ours, plain = (make_env("inspire", ("right", "left"), "residual", num_envs=8) for _ in range(2))
+    plain._reset_states.enabled = plain._reset_outputs.enabled = False
+    hits = {"states": 0, "outputs": 0}
+    for name in hits:
+        cache = getattr(ours, f"_reset_{name}")
+        get = cache.get
+
+        def counted(rows, get=get, name=name):
+            got = get(rows)
+            hits[name] += got is not None
+            return got
+
+        cache.get = counted
+    root_a, root_b = ours.reset(), plain.reset()
+    g = torch.Generator().manual_seed(0)
+    for _ in range(40):
+        action = torch.rand(8, ours.action_dim, generator=g) * 3 - 1.5
+        root_a["action"], root_b["action"] = action, action.clone()
+        step_a, root_a = ours.step_and_maybe_reset(root_a)
+        step_b, root_b = plain.step_and_maybe_reset(root_b)
+        for key in step_b.keys(True, True):
+            assert torch.equal(step_a[key], step_b[key]), key
+        for key in root_b.keys(True, True):
+            assert torch.equal(root_a[key], root_b[key]), key
+    assert torch.equal(ours.backend.qpos, plain.backend.qpos)
+    assert hits["states"] >= 5 and hits["outputs"] >= 1, hits
+
+
+def test_a_gravity_change_forgets_the_cached_reset_outputs_but_not_the_states():
+    env = make_env("inspire", ("right", "left"), "residual", num_envs=4)
+    env.reset()
+    env._apply_curriculum()  # the scales the backend holds
+    rows = env.bank.row_ids(torch.zeros(2, dtype=torch.long), torch.tensor([2, 5]))
+    state = tuple(torch.zeros(2, 3) for _ in range(2))
+    env._reset_states.put(rows, state)
+    env._reset_outputs.put(rows, state)
+    env._applied_scales = (env._applied_scales[0], env._applied_scales[1] + 0.5)  # friction only
+    env._apply_curriculum()
+    assert env._reset_outputs.get(rows) is not None
+    env._applied_scales = (env._applied_scales[0] + 0.5, env._applied_scales[1])
+    env._apply_curriculum()
+    assert env._reset_outputs.get(rows) is None and env._reset_states.get(rows) is not None
