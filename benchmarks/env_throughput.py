@@ -1,11 +1,13 @@
 """Environment throughput vs raw physics, side by side in one run (bimanual Inspire scene with an object).
 
 For each ``num_envs`` the env runs ``--frames`` frames with zero actions (no policy), resetting finished envs as
-TorchRL's collectors do (``step_and_maybe_reset``). Then a fresh persistent ``mujoco.batch.Batch`` on the same scene
+TorchRL's collectors do (``step_and_maybe_reset``). A fresh persistent ``mujoco.batch.Batch`` on the same scene
 replays exactly the physics calls of that run (``physics_replay.py``): the same start states, the same controls
 before every step, the same resets to the same states (``reset`` + ``forward`` of those simulations), the same
-per-simulation gravity and object friction as the curriculum sets them (``expand``), the same ``step`` stage. The
-replay must end in the env's final state bit for bit, or the script stops. Columns:
+per-simulation gravity and object friction as the curriculum sets them (``expand``), the same ``step`` stage. It
+replays them every 16 frames of the env's run (about a second at 256 envs; the replay's time is not the env's), so
+that both see the same minute of a VM whose speed drifts. The replay must end in the env's final state bit for bit,
+or the script stops. Columns:
 
 - ``raw frames/s``: that replay, physics only: the ceiling for this workload;
 - ``raw fixed-ctrl``: the same batch stepped from the env's start states with constant controls and no resets
@@ -13,8 +15,8 @@ replay must end in the env's final state bit for bit, or the script stops. Colum
 - ``env frames/s`` and ``env/raw``: our env (observations, rewards, terminations, resets, TensorDicts) over the
   replay; ``overhead``: the env's time per frame beyond the replay's physics (ms);
 - ``in-run``: the share of the env's own run spent inside the physics calls (``batch.step``, ``reset``,
-  ``forward``), timed in that run: env/raw without the replay's second run, which a VM whose speed drifts from
-  minute to minute may run faster or slower;
+  ``forward``), timed in that run: env/raw without a second batch (the env's physics, whose data the env's own work
+  between steps may have pushed out of the caches, counts as physics here, and as overhead in ``env/raw``);
 - ``resets/frame``: envs reset per frame (with zero actions most episodes fail at the first check);
 - ``MB/env``: resident memory per env.
 
@@ -35,12 +37,15 @@ import time
 
 import torch
 from omegaconf import OmegaConf
-from physics_replay import PhysicsRecorder, fixed_ctrl_seconds, replay_seconds
+from physics_replay import PhysicsRecorder, Replayer, fixed_ctrl_seconds
 
 from maniptrans.config import EnvConfig, SimConfig, SyntheticDataConfig
 from maniptrans.data.loaders import load_data
 from maniptrans.embodiments import load_embodiment
 from maniptrans.envs.tracking import TrackingEnv
+
+#: frames the env runs before its replay catches up (about a second at 256 bimanual envs)
+BLOCK = 16
 
 
 def rss_mb() -> float:
@@ -63,25 +68,37 @@ def make_env(emb, seq, sim, task: str, num_envs: int, terminations: bool, compil
     return TrackingEnv(emb, [seq], OmegaConf.structured(cfg), sim)
 
 
-def run_env(env: TrackingEnv, frames: int) -> tuple[float, int, PhysicsRecorder]:
-    """Time ``frames`` zero-action frames with partial resets, recording every physics call.
+def run_env(
+    env: TrackingEnv, frames: int, threads: int | None = None, block: int = BLOCK
+) -> tuple[float, float | None, int, PhysicsRecorder]:
+    """Time ``frames`` zero-action frames with partial resets, recording every physics call; with ``threads``,
+    replay them on a fresh batch of that many threads every ``block`` frames (:class:`Replayer`), so that the env
+    and its replay run in the same minutes.
 
     Returns:
-        Seconds, envs reset and the recording (:class:`PhysicsRecorder`: a copy of the controls per step, of the
-        new states per reset, inside the timing, so the env's time is if anything overstated).
+        The env's seconds, the replay's seconds (None without ``threads``), envs reset and the recording
+        (:class:`PhysicsRecorder`: a copy of the controls per step, of the new states per reset, inside the timing,
+        so the env's time is if anything overstated).
     """
     zeros = torch.zeros(env.cfg.num_envs, env.action_dim)
     td = env.reset()
     with PhysicsRecorder(env.backend) as recorder:
+        replayer = None if threads is None else Replayer(env.scene.model, recorder, threads)
         env._applied_scales = None  # the curriculum's current per-env gravity and object friction are recorded
         env._apply_curriculum()
-        resets, t = 0, time.perf_counter()
-        for _ in range(frames):
-            td["action"] = zeros
-            out, td = env.step_and_maybe_reset(td)  # as TorchRL's collectors step and reset
-            resets += int(out["next", "done"].sum())
-        seconds = time.perf_counter() - t
-    return seconds, resets, recorder
+        resets, seconds = 0, 0.0
+        for first in range(0, frames, block):
+            t = time.perf_counter()
+            for _ in range(min(block, frames - first)):
+                td["action"] = zeros
+                out, td = env.step_and_maybe_reset(td)  # as TorchRL's collectors step and reset
+                resets += int(out["next", "done"].sum())
+            seconds += time.perf_counter() - t
+            if replayer is not None:
+                replayer.catch_up()
+    if replayer is not None:
+        replayer.check(env.backend.qpos.numpy())
+    return seconds, None if replayer is None else replayer.seconds, resets, recorder
 
 
 def main() -> None:
@@ -112,10 +129,10 @@ def main() -> None:
         run_env(env, 4)  # warm-up (and compilation with --compile)
         env_s, raw_s, fixed_s, in_run, resets = [], [], [], [], 0
         for _ in range(args.repeats):
-            seconds, resets, recorder = run_env(env, args.frames)
+            seconds, replayed, resets, recorder = run_env(env, args.frames, threads)
             env_s.append(seconds)
             in_run.append(recorder.physics_s / seconds)
-            raw_s.append(replay_seconds(env.scene.model, recorder, threads, env.backend.qpos.numpy()))
+            raw_s.append(replayed)
             fixed_s.append(fixed_ctrl_seconds(env.scene.model, recorder, threads, args.frames, sim.substeps))
         frames = n * args.frames
         env_t, raw_t, fixed_t = (statistics.median(x) for x in (env_s, raw_s, fixed_s))

@@ -105,39 +105,73 @@ class PhysicsRecorder:
         self.backend.batch = self.backend.batch._batch
 
 
+class Replayer:
+    """A fresh persistent ``mujoco.batch.Batch`` that replays a recorder's calls piece by piece, while they are being
+    recorded: run a block of the env, then :meth:`catch_up`, and the env and its replay see the same minute of a VM
+    whose speed drifts (up to a third between minutes on a shared 2-vCPU VM).
+
+    Args:
+        model: the env's scene.
+        recorder: an entered :class:`PhysicsRecorder` (its start states set up the replay's batch).
+        threads: the batch's worker threads (the env's).
+
+    Attributes:
+        seconds: the physics time of everything replayed so far.
+    """
+
+    def __init__(self, model: mujoco.MjModel, recorder: PhysicsRecorder, threads: int):
+        qpos0, qvel0, ctrl0, gravity0, friction0, xfrc0 = recorder.start
+        self.recorder, self.done, self.seconds = recorder, 0, 0.0
+        self.batch = batch = mujoco.batch.Batch(model, len(qpos0), nthread=threads, persistent=True)
+        self.qpos, self.qvel, self.ctrl, self.xfrc = (batch.bind(k) for k in ("qpos", "qvel", "ctrl", "xfrc_applied"))
+        self.gravity, self.friction = batch.expand("opt.gravity"), batch.expand("geom_friction")
+        self.gravity[:], self.friction[:], self.xfrc[:] = gravity0, friction0, xfrc0
+        self.qpos[:], self.qvel[:], self.ctrl[:] = qpos0, qvel0, ctrl0
+        batch.forward()
+
+    def catch_up(self) -> float:
+        """Replay the calls recorded since the last call; their seconds."""
+        log = self.recorder.log
+        entries, self.done = log[self.done :], len(log)
+        batch, qpos, qvel, ctrl = self.batch, self.qpos, self.qvel, self.ctrl
+        t = time.perf_counter()
+        for entry in entries:
+            kind = entry[0]
+            if kind == "step":
+                ctrl[:] = entry[1]
+                batch.step(nstep=entry[2], stage=STAGE.mjSTAGE_VEL)
+            elif kind == "reset":
+                _, idx, q, v = entry
+                batch.reset(idx, stage=STAGE.mjSTAGE_NONE)
+                qpos[idx], qvel[idx] = q, v
+                batch.forward(idx, stage=STAGE.mjSTAGE_VEL)
+            elif kind == "gravity":
+                self.gravity[:] = entry[1]
+            elif kind == "friction":
+                self.friction[:, entry[1], 0] = entry[2]
+            else:
+                self.xfrc[:] = entry[1]
+        seconds = time.perf_counter() - t
+        self.seconds += seconds
+        return seconds
+
+    def check(self, final_qpos: np.ndarray) -> None:
+        """Raises:
+        RuntimeError: the replay so far did not end in ``final_qpos`` (the env's state) bit for bit."""
+        if not np.array_equal(self.qpos, final_qpos):
+            raise RuntimeError("the replay did not reproduce the env's trajectory: the comparison is invalid")
+
+
 def replay_seconds(model: mujoco.MjModel, recorder: PhysicsRecorder, threads: int, final_qpos: np.ndarray) -> float:
-    """Seconds of raw physics for the recorded calls on a fresh persistent batch of ``threads`` threads.
+    """Seconds of raw physics for the recorded calls on a fresh persistent batch of ``threads`` threads, replayed
+    after the run in one go.
 
     Raises:
         RuntimeError: the replay did not end in ``final_qpos`` (the env's state) bit for bit.
     """
-    qpos0, qvel0, ctrl0, gravity0, friction0, xfrc0 = recorder.start
-    batch = mujoco.batch.Batch(model, len(qpos0), nthread=threads, persistent=True)
-    qpos, qvel, ctrl, xfrc = (batch.bind(k) for k in ("qpos", "qvel", "ctrl", "xfrc_applied"))
-    gravity, friction = batch.expand("opt.gravity"), batch.expand("geom_friction")
-    gravity[:], friction[:], xfrc[:] = gravity0, friction0, xfrc0
-    qpos[:], qvel[:], ctrl[:] = qpos0, qvel0, ctrl0
-    batch.forward()
-    t = time.perf_counter()
-    for entry in recorder.log:
-        kind = entry[0]
-        if kind == "step":
-            ctrl[:] = entry[1]
-            batch.step(nstep=entry[2], stage=STAGE.mjSTAGE_VEL)
-        elif kind == "reset":
-            _, idx, q, v = entry
-            batch.reset(idx, stage=STAGE.mjSTAGE_NONE)
-            qpos[idx], qvel[idx] = q, v
-            batch.forward(idx, stage=STAGE.mjSTAGE_VEL)
-        elif kind == "gravity":
-            gravity[:] = entry[1]
-        elif kind == "friction":
-            friction[:, entry[1], 0] = entry[2]
-        else:
-            xfrc[:] = entry[1]
-    seconds = time.perf_counter() - t
-    if not np.array_equal(qpos, final_qpos):
-        raise RuntimeError("the replay did not reproduce the env's trajectory: the comparison is invalid")
+    replayer = Replayer(model, recorder, threads)
+    seconds = replayer.catch_up()
+    replayer.check(final_qpos)
     return seconds
 
 

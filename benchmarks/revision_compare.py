@@ -6,7 +6,11 @@ same machine state. Each run prints a table whose first column is a key (e.g. ``
 numeric column per tree are printed side by side with their ratio (this checkout / baseline); a row's key is its
 leading words, its numbers (``1,234``, ``18k``, ``24%`` read as numbers) are numbered from 1 in table order.
 
-Usage: python benchmarks/revision_compare.py --baseline REV [--rounds 3] -- env_throughput.py --num-envs 256
+``--scripts-from-this`` runs this checkout's benchmark scripts in both trees (each tree's package still comes from
+its own ``PYTHONPATH``): a change to how a benchmark measures, compared on the code before and after it.
+
+Usage: python benchmarks/revision_compare.py --baseline REV [--rounds 3] [--scripts-from-this] -- env_throughput.py
+                                             --num-envs 256
 """
 
 from __future__ import annotations
@@ -56,10 +60,12 @@ def _header_above(lines: list[list[str]], i: int) -> list[str]:
     return lines[i - 1] if i else []
 
 
-def run(tree: Path, script: str, args: list[str]) -> str:
+def run(tree: Path, script: str, args: list[str], scripts: Path | None = None) -> str:
+    """The output of benchmark ``script`` from ``scripts`` (default: ``tree``'s ``benchmarks/``) with ``tree``'s
+    package on ``PYTHONPATH``."""
     env = {**os.environ, "PYTHONPATH": str(tree)}
     out = subprocess.run(
-        [sys.executable, str(tree / "benchmarks" / script), *args],
+        [sys.executable, str((scripts or tree / "benchmarks") / script), *args],
         cwd=tree,
         env=env,
         capture_output=True,
@@ -75,6 +81,11 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--baseline", required=True, help="git revision to compare against (e.g. HEAD~3, a tag)")
     ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument(
+        "--scripts-from-this",
+        action="store_true",
+        help="run this checkout's benchmark scripts in both trees (the baseline's package, this measurement)",
+    )
     ap.add_argument("benchmark", nargs=argparse.REMAINDER, help="-- <script in benchmarks/> [its arguments]")
     args = ap.parse_args()
     bench = [a for a in args.benchmark if a != "--"]
@@ -92,7 +103,7 @@ def main() -> None:
             header: list[str] = []
             for r in range(args.rounds):
                 for name, tree in (("baseline", base), ("this", ROOT)):
-                    text = run(tree, script, bench_args)
+                    text = run(tree, script, bench_args, ROOT / "benchmarks" if args.scripts_from_this else None)
                     header, rows = parse_table(text)
                     results[name].append(rows)
                     print(f"round {r + 1}/{args.rounds} {name}: {len(rows)} rows", file=sys.stderr, flush=True)
