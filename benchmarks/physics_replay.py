@@ -178,12 +178,7 @@ def replay_seconds(model: mujoco.MjModel, recorder: PhysicsRecorder, threads: in
 def fixed_ctrl_seconds(model: mujoco.MjModel, recorder: PhysicsRecorder, threads: int, frames: int, nsub: int):
     """Seconds for ``frames`` steps of the same batch from the recorded start states with constant controls and no
     resets (the cheaper motion of hands that neither move their fingers nor restart)."""
-    qpos0, qvel0, ctrl0, gravity0, friction0, xfrc0 = recorder.start
-    batch = mujoco.batch.Batch(model, len(qpos0), nthread=threads, persistent=True)
-    batch.expand("opt.gravity")[:], batch.expand("geom_friction")[:] = gravity0, friction0
-    for k, v in zip(("qpos", "qvel", "ctrl", "xfrc_applied"), (qpos0, qvel0, ctrl0, xfrc0), strict=True):
-        batch.bind(k)[:] = v
-    batch.forward()
+    batch = Replayer(model, recorder, threads).batch  # set up at the recorded start, nothing replayed
     t = time.perf_counter()
     for _ in range(frames):
         batch.step(nstep=nsub, stage=STAGE.mjSTAGE_VEL)

@@ -243,8 +243,7 @@ class ReferenceBank:
 
     def unpack(self, rows: torch.Tensor) -> PackedRows:
         """Views ``{field: (N, ...)}`` of packed rows ``(N, D)`` from :meth:`lookup` (made as they are read)."""
-        if self._table is None:
-            self._build_table()  # it fixes the layout
+        self.table()  # building it fixes the layout
         return PackedRows(rows, self._layout)
 
     @property

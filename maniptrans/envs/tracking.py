@@ -271,7 +271,6 @@ class TrackingEnv(EnvBase):
         #: groups, tracking errors; they show gravity, so they are forgotten when the curriculum changes it)
         self._reset_states = RowCache(len(self.bank.table()), RESET_CACHE_MAX)
         self._reset_outputs = RowCache(len(self.bank.table()), RESET_CACHE_MAX)
-        self._reset_table_rows: torch.Tensor | None = None  # the table rows of the envs reset last
         #: the reward terms ``(N, T)`` of the last step and the column views its output holds
         self._emitted_terms: tuple[torch.Tensor | None, tuple[torch.Tensor, ...]] = (None, ())
         self.starts = StartFrames(
@@ -392,7 +391,6 @@ class TrackingEnv(EnvBase):
         self.backend.reset(ids, qpos, qvel)
         self._write_ctrl(ids)
         self.needs_reset[ids] = False
-        self._reset_table_rows = rows
         if cached is not None:
             constants = {k: getattr(self.state, k) for k in CONSTANT_FIELDS}
             new = SimState(**dict(zip(RESET_CACHED_FIELDS, cached, strict=True)), **constants)
@@ -630,10 +628,10 @@ class TrackingEnv(EnvBase):
         or, for start frames used before at this gravity, from :attr:`_reset_outputs`."""
         next_rows = self.next_reference_rows(ids)
         self._keep_next_rows(next_rows, ids)
-        rows = self._reset_table_rows
+        rows = self.bank.row_ids(self.seq[ids], self.t[ids])  # their start frames in the reference table
         cached = self._reset_outputs.get(rows) if self._fixed_starts else None
         if cached is None:
-            ref_rows = self.bank.lookup(self.seq[ids], self.t[ids])
+            ref_rows = self.bank.table().index_select(0, rows)
             groups, errors = self.step_terms.reset_terms(state, ref_rows, next_rows, self.obs_ctx.gravity[ids])
             if self._fixed_starts:
                 self._reset_outputs.put(rows, (*groups, errors))
