@@ -7,11 +7,17 @@ computed from it, are a function of the frame alone (and of gravity, which one o
 terminates early restarts every few frames, so at 256 bimanual envs some 20 envs reset per frame; remembering
 those outputs saves each reset its state gather and its observation terms (about 60 small tensor ops) after the
 first time a frame is used. The physics of the reset (``reset`` and ``forward`` of those simulations) still runs.
+
+Gravity moves every few dozen steps while the residual curriculum ramps it, so the outputs are kept in a form
+that holds at any gravity (:class:`ResetOutputs`): each observation group as its value at zero gravity plus
+gravity times its change per m/s^2, which is exact for observations that scale a quantity by gravity (the
+object's weight) and leave the rest alone.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import torch
 
@@ -70,3 +76,78 @@ class RowCache:
     def clear(self) -> None:
         """Forget every row (what they held no longer holds)."""
         self._filled.zero_()
+
+
+#: what the reset terms give for ``K`` envs: their observation groups ``(K, D_g)`` and tracking errors ``(K, E)``
+ResetTerms = tuple[tuple[torch.Tensor, ...], torch.Tensor]
+
+
+class ResetOutputs:
+    """The outputs of a reset to each row of the reference table, valid at any gravity.
+
+    Each observation group ``o(g)`` is kept as ``o(0)`` and ``o(1) - o(0)`` and served as
+    ``o(0) + g (o(1) - o(0))`` (one ``addcmul``): the value itself, bit for bit, where ``o`` is a product of
+    gravity and a quantity (``mass * g``, whose two stored values are 0 and the quantity) or does not depend on
+    gravity (stored value and zero). Every fill checks that this reconstruction equals the outputs computed at the
+    envs' own gravity; where it does not (an observation that depends on gravity otherwise), the cache keeps the
+    outputs at the gravity they were computed at instead, and forgets them whenever gravity changes
+    (:meth:`gravity_changed`). The tracking errors do not depend on gravity and are kept as they are.
+
+    Args:
+        num_rows: the rows of the reference table.
+        max_values: the most values the store may hold (:class:`RowCache`).
+    """
+
+    def __init__(self, num_rows: int, max_values: int):
+        self._rows = RowCache(num_rows, max_values)
+        #: whether the outputs are kept per unit gravity (until a fill shows they are not affine in it)
+        self.affine = True
+
+    @property
+    def enabled(self) -> bool:
+        """Whether lookups can hit (False once the store would be too large, or when switched off)."""
+        return self._rows.enabled
+
+    @enabled.setter
+    def enabled(self, value: bool) -> None:
+        self._rows.enabled = value
+
+    def get(self, rows: torch.Tensor, gravity: torch.Tensor) -> ResetTerms | None:
+        """The outputs of resets to rows ``rows`` ``(K,)`` at gravity ``gravity`` ``(K,)`` (m/s^2), or None unless
+        every row is stored."""
+        packed = self._rows.get(rows)
+        if packed is None:
+            return None
+        *groups, errors = packed
+        if self.affine:
+            n = len(groups) // 2
+            g = gravity[:, None].to(groups[0].dtype)
+            groups = [torch.addcmul(base, g, slope) for base, slope in zip(groups[:n], groups[n:], strict=True)]
+        return tuple(groups), errors
+
+    def fill(
+        self, rows: torch.Tensor, gravity: torch.Tensor, compute: Callable[[torch.Tensor], ResetTerms]
+    ) -> ResetTerms:
+        """``compute(gravity)`` (the reset terms of rows ``rows`` ``(K,)`` at gravity ``(K,)``), remembered for those
+        rows; while the cache is affine, ``compute`` also runs at zero and unit gravity."""
+        groups, errors = compute(gravity)
+        if not self.enabled:
+            return groups, errors
+        if self.affine:
+            base, _ = compute(torch.zeros_like(gravity))
+            unit, _ = compute(torch.ones_like(gravity))
+            slopes = [u - b for b, u in zip(base, unit, strict=True)]
+            g = gravity[:, None].to(groups[0].dtype)
+            served = (torch.addcmul(b, g, s) for b, s in zip(base, slopes, strict=True))
+            if all(torch.equal(x, y) for x, y in zip(served, groups, strict=True)):
+                self._rows.put(rows, (*base, *slopes, errors))
+                return groups, errors
+            self.affine = False  # an observation that is not a multiple of gravity: keep values per gravity
+            self._rows = RowCache(self._rows.num_rows, self._rows.max_values)
+        self._rows.put(rows, (*groups, errors))
+        return groups, errors
+
+    def gravity_changed(self) -> None:
+        """Gravity moved: forget outputs kept at the gravity they were computed at (none while affine)."""
+        if not self.affine:
+            self._rows.clear()

@@ -34,7 +34,7 @@ from maniptrans.envs.curriculum import GRAVITY, OBJECT_FRICTION, Curriculum
 from maniptrans.envs.object_assist import OBJECT_ASSIST
 from maniptrans.envs.observations import ObsContext
 from maniptrans.envs.reference import HandInit, ReferenceBank
-from maniptrans.envs.reset_cache import RowCache
+from maniptrans.envs.reset_cache import ResetOutputs, RowCache
 from maniptrans.envs.rewards import RewardContext
 from maniptrans.envs.start_frames import StartFrames
 from maniptrans.envs.state import CONSTANT_FIELDS, TERM_DTYPE, SimState, StateReader
@@ -268,9 +268,9 @@ class TrackingEnv(EnvBase):
             len(self.bank.table()) * (m.nq + m.nv) <= START_TABLE_MAX
         )
         #: per reference-table row: the state read after a reset there, and that reset's outputs (observation
-        #: groups, tracking errors; they show gravity, so they are forgotten when the curriculum changes it)
+        #: groups, tracking errors; kept per unit gravity, as gravity moves with the curriculum)
         self._reset_states = RowCache(len(self.bank.table()), RESET_CACHE_MAX)
-        self._reset_outputs = RowCache(len(self.bank.table()), RESET_CACHE_MAX)
+        self._reset_outputs = ResetOutputs(len(self.bank.table()), RESET_CACHE_MAX)
         #: the reward terms ``(N, T)`` of the last step and the column views its output holds
         self._emitted_terms: tuple[torch.Tensor | None, tuple[torch.Tensor, ...]] = (None, ())
         self.starts = StartFrames(
@@ -539,7 +539,7 @@ class TrackingEnv(EnvBase):
         self.backend.set_gravity(g)
         self.obs_ctx.gravity = torch.full((self.cfg.num_envs,), 9.81 * gravity, dtype=TERM_DTYPE)
         if before is None or before[0] != gravity:
-            self._reset_outputs.clear()  # they show the gravity
+            self._reset_outputs.gravity_changed()
         if len(self.object_geoms):
             f = (self.object_friction * friction).expand(self.cfg.num_envs, -1)
             self.backend.set_geom_friction(self.object_geoms, f)
@@ -625,18 +625,23 @@ class TrackingEnv(EnvBase):
     def _reset_rows(self, ids: torch.Tensor, state: SimState) -> TensorDict:
         """The outputs of envs ``ids`` just reset (state ``state``, ``K`` rows): their observations and the entries
         of :data:`RESET_INFO_KEYS`, from one call of the step terms' reset function (compiled with ``env.compile``),
-        or, for start frames used before at this gravity, from :attr:`_reset_outputs`."""
+        or, for start frames used before, from :attr:`_reset_outputs`."""
         next_rows = self.next_reference_rows(ids)
         self._keep_next_rows(next_rows, ids)
         rows = self.bank.row_ids(self.seq[ids], self.t[ids])  # their start frames in the reference table
-        cached = self._reset_outputs.get(rows) if self._fixed_starts else None
+        gravity = self.obs_ctx.gravity[ids]
+        cached = self._reset_outputs.get(rows, gravity) if self._fixed_starts else None
         if cached is None:
             ref_rows = self.bank.table().index_select(0, rows)
-            groups, errors = self.step_terms.reset_terms(state, ref_rows, next_rows, self.obs_ctx.gravity[ids])
-            if self._fixed_starts:
-                self._reset_outputs.put(rows, (*groups, errors))
+
+            def compute(g: torch.Tensor):
+                return self.step_terms.reset_terms(state, ref_rows, next_rows, g)
+
+            groups, errors = (
+                self._reset_outputs.fill(rows, gravity, compute) if self._fixed_starts else compute(gravity)
+            )
         else:
-            *groups, errors = cached
+            groups, errors = cached
         obs = dict(zip(self.task.observations, groups, strict=True))
         return self._reset_output(obs, ids, state, errors)
 

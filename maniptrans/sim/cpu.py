@@ -50,6 +50,8 @@ class CPUBackend(ViewedState, SimBackend):
         self._gravity = None
         self._friction = None
         self.batch.forward()
+        #: ``(N,)`` each simulation's bad-state warnings after the last call that could change them
+        self._warnings_seen = self._bad_state_warnings()
 
     def _bind(self, name: str) -> torch.Tensor:
         # derived fields come back read-only (refreshed in place after every call): torch views of them are live
@@ -61,13 +63,13 @@ class CPUBackend(ViewedState, SimBackend):
         """See :meth:`SimBackend.step`; errors MuJoCo raises for some simulations, and its bad qpos/qvel/qacc/ctrl
         warnings (after which it zeroes the control or resets the data and carries on), mark them diverged."""
         before = self.time.clone()
-        warned_before = self._bad_state_warnings()
         failed = torch.zeros(self.num_envs, dtype=torch.bool)
         try:
             self.batch.step(nstep=nsub, stage=mujoco.mjtStage.mjSTAGE_VEL)
         except mujoco.batch.SimulationError as e:
             failed[torch.as_tensor(np.asarray(e.ids), dtype=torch.long)] = True
-        warned = self._bad_state_warnings() > warned_before
+        counts = self._bad_state_warnings()
+        warned, self._warnings_seen = counts > self._warnings_seen, counts
         return failed | warned | self._diverged(before, nsub)
 
     def _bad_state_warnings(self) -> torch.Tensor:
@@ -80,6 +82,7 @@ class CPUBackend(ViewedState, SimBackend):
         if len(idx) == 0:
             return
         self.batch.reset(idx, stage=mujoco.mjtStage.mjSTAGE_NONE)
+        self._warnings_seen[ids] = 0  # the reset cleared them
         self.qpos[ids] = qpos.to(self.qpos)
         self.qvel[ids] = qvel.to(self.qvel)
         self.time[ids] = TIME_ORIGIN

@@ -187,8 +187,8 @@ def test_the_env_steps_in_inference_mode_and_a_collected_batch_still_trains():
 
 def test_resets_from_the_frame_caches_match_resets_computed_afresh():
     """Twin residual envs, one without its per-frame reset caches: random actions with many resets give the same
-    steps and roots bit for bit, while the caches served most resets (states) and some outputs (they are forgotten
-    whenever the gravity curriculum moves)."""
+    steps and roots bit for bit, while the caches served most resets (states) and some outputs (kept per unit
+    gravity while the gravity curriculum moves)."""
     ours, plain = (make_env("inspire", ("right", "left"), "residual", num_envs=8) for _ in range(2))
     plain._reset_states.enabled = plain._reset_outputs.enabled = False
     hits = {"states": 0, "outputs": 0}
@@ -196,8 +196,8 @@ def test_resets_from_the_frame_caches_match_resets_computed_afresh():
         cache = getattr(ours, f"_reset_{name}")
         get = cache.get
 
-        def counted(rows, get=get, name=name):
-            got = get(rows)
+        def counted(*args, get=get, name=name):
+            got = get(*args)
             hits[name] += got is not None
             return got
 
@@ -217,17 +217,33 @@ def test_resets_from_the_frame_caches_match_resets_computed_afresh():
     assert hits["states"] >= 5 and hits["outputs"] >= 1, hits
 
 
-def test_a_gravity_change_forgets_the_cached_reset_outputs_but_not_the_states():
-    env = make_env("inspire", ("right", "left"), "residual", num_envs=4)
-    env.reset()
-    env._apply_curriculum()  # the scales the backend holds
-    rows = env.bank.row_ids(torch.zeros(2, dtype=torch.long), torch.tensor([2, 5]))
-    state = tuple(torch.zeros(2, 3) for _ in range(2))
-    env._reset_states.put(rows, state)
-    env._reset_outputs.put(rows, state)
-    env._applied_scales = (env._applied_scales[0], env._applied_scales[1] + 0.5)  # friction only
-    env._apply_curriculum()
-    assert env._reset_outputs.get(rows) is not None
-    env._applied_scales = (env._applied_scales[0] + 0.5, env._applied_scales[1])
-    env._apply_curriculum()
-    assert env._reset_outputs.get(rows) is None and env._reset_states.get(rows) is not None
+def test_cached_reset_outputs_follow_gravity_as_outputs_computed_afresh():
+    """Twin residual envs, resets to the same start frames at the gravities the curriculum passes through: the
+    outputs one serves from its cache (filled at the first gravity) equal bit for bit those the other computes
+    (its cache off), the object's weight in the observations included."""
+    ours, plain = (make_env("inspire", ("right", "left"), "residual", num_envs=4) for _ in range(2))
+    plain._reset_outputs.enabled = False
+    ids, frames = torch.tensor([1, 3]), torch.tensor([2, 5])
+    for env in (ours, plain):
+        env.reset()
+        env.seq[ids], env.t[ids] = 0, frames
+    state = ours.state.rows(ids)
+    rows = ours.bank.row_ids(ours.seq[ids], frames)
+    served = {}
+    for scale in (0.25, 0.0, 0.5, 37 / 64, 1.0):
+        outs = []
+        for env in (ours, plain):
+            env.obs_ctx.gravity = torch.full((4,), 9.81 * scale)  # as the curriculum sets it
+            env._reset_outputs.gravity_changed()
+            with torch.inference_mode():  # as in the env's reset
+                outs.append(env._reset_rows(ids, state))
+        assert (ours._reset_outputs.get(rows, ours.obs_ctx.gravity[ids]) is not None) and ours._reset_outputs.affine
+        for key in outs[1].keys(True, True):
+            assert torch.equal(outs[0][key], outs[1][key]), (scale, key)
+        served[scale] = outs[0]
+    differ = [
+        k
+        for k in served[0.0]["observation"].keys()
+        if not torch.equal(served[0.0]["observation", k], served[1.0]["observation", k])
+    ]
+    assert differ  # the observations do show gravity

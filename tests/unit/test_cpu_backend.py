@@ -41,6 +41,12 @@ def test_nan_control_counts_as_divergence_in_that_simulation_only():
     b.ctrl[1, 0] = float("nan")
     assert b.step(2).tolist() == [False, True, False]
     assert torch.isfinite(b.qpos).all()  # nothing else would have seen it
+    assert b.step(2).tolist() == [False, True, False]  # it warns again while the control stays NaN
+    b.ctrl[1, 0] = 0.0
+    assert not b.step(2).any()  # no new warning: the one counted before is not counted again
+    b.ctrl[2, 0] = float("nan")
+    assert b.step(2).tolist() == [False, False, True]
+    b.ctrl[2, 0] = 0.0
     b.reset(torch.tensor([1]), torch.as_tensor(m.qpos0)[None], torch.zeros(1, m.nv, dtype=torch.float64))
     assert not b.step(2).any()  # the reset cleared it
 
