@@ -91,7 +91,8 @@ class ResetOutputs:
     gravity (stored value and zero). Every fill checks that this reconstruction equals the outputs computed at the
     envs' own gravity; where it does not (an observation that depends on gravity otherwise), the cache keeps the
     outputs at the gravity they were computed at instead, and forgets them whenever gravity changes
-    (:meth:`gravity_changed`). The tracking errors do not depend on gravity and are kept as they are.
+    (:meth:`gravity_changed`); so it does too where twice the groups would not fit in ``max_values`` but the values
+    at one gravity would. The tracking errors do not depend on gravity and are kept as they are.
 
     Args:
         num_rows: the rows of the reference table.
@@ -133,6 +134,8 @@ class ResetOutputs:
         groups, errors = compute(gravity)
         if not self.enabled:
             return groups, errors
+        if self.affine and self._rows.num_rows * (2 * _width(groups) + _width((errors,))) > self._rows.max_values:
+            self.affine = False  # twice the groups would not fit where the values at one gravity may
         if self.affine:
             base, _ = compute(torch.zeros_like(gravity))
             unit, _ = compute(torch.ones_like(gravity))
@@ -151,3 +154,8 @@ class ResetOutputs:
         """Gravity moved: forget outputs kept at the gravity they were computed at (none while affine)."""
         if not self.affine:
             self._rows.clear()
+
+
+def _width(values: tuple[torch.Tensor, ...]) -> int:
+    """Values per row of the tensors ``values`` ``(K, ...)``."""
+    return sum(math.prod(v.shape[1:]) for v in values)

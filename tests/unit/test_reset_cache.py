@@ -78,3 +78,14 @@ def test_reset_outputs_that_depend_on_gravity_otherwise_are_kept_per_gravity_and
     assert torch.equal(groups[0], squared(rows, gravity)[0][0])
     cache.gravity_changed()
     assert cache.get(rows, gravity) is None
+
+
+def test_reset_outputs_whose_affine_form_would_not_fit_are_kept_per_gravity():
+    rows = torch.tensor([0, 1])
+    terms = weight_terms(rows, torch.ones(2))
+    width = sum(g.shape[1] for g in terms[0]) + terms[1].shape[1]  # 7 values per row at one gravity
+    cache = ResetOutputs(10, max_values=10 * width)
+    calls = []
+    cache.fill(rows, torch.ones(2), lambda g: weight_terms(rows, g, calls))
+    assert not cache.affine and cache.enabled and len(calls) == 1
+    assert cache.get(rows, torch.ones(2)) is not None
