@@ -122,7 +122,7 @@ class ResetOutputs:
         *groups, errors = packed
         if self.affine:
             n = len(groups) // 2
-            g = gravity[:, None].to(groups[0].dtype)
+            g = gravity[:, None].to(groups[0].dtype if groups else gravity.dtype)
             groups = [torch.addcmul(base, g, slope) for base, slope in zip(groups[:n], groups[n:], strict=True)]
         return tuple(groups), errors
 
@@ -140,7 +140,7 @@ class ResetOutputs:
             base, _ = compute(torch.zeros_like(gravity))
             unit, _ = compute(torch.ones_like(gravity))
             slopes = [u - b for b, u in zip(base, unit, strict=True)]
-            g = gravity[:, None].to(groups[0].dtype)
+            g = gravity[:, None].to(groups[0].dtype if groups else gravity.dtype)
             served = (torch.addcmul(b, g, s) for b, s in zip(base, slopes, strict=True))
             if all(torch.equal(x, y) for x, y in zip(served, groups, strict=True)):
                 self._rows.put(rows, (*base, *slopes, errors))

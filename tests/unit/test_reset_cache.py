@@ -89,3 +89,11 @@ def test_reset_outputs_whose_affine_form_would_not_fit_are_kept_per_gravity():
     cache.fill(rows, torch.ones(2), lambda g: weight_terms(rows, g, calls))
     assert not cache.affine and cache.enabled and len(calls) == 1
     assert cache.get(rows, torch.ones(2)) is not None
+
+
+def test_reset_outputs_of_a_task_without_observation_groups_keep_the_errors():
+    rows = torch.tensor([2, 4])
+    cache = ResetOutputs(10, max_values=1000)
+    cache.fill(rows, torch.ones(2), lambda g: ((), rows.float()[:, None] * g[:, None] * 0 + 1.5))
+    groups, errors = cache.get(rows, torch.full((2,), 3.0))
+    assert groups == () and torch.equal(errors, torch.full((2, 1), 1.5))
