@@ -17,7 +17,7 @@ object's weight) and leave the rest alone.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import torch
 
@@ -122,8 +122,7 @@ class ResetOutputs:
         *groups, errors = packed
         if self.affine:
             n = len(groups) // 2
-            g = gravity[:, None].to(groups[0].dtype if groups else gravity.dtype)
-            groups = [torch.addcmul(base, g, slope) for base, slope in zip(groups[:n], groups[n:], strict=True)]
+            groups = _at_gravity(groups[:n], groups[n:], gravity)
         return tuple(groups), errors
 
     def fill(
@@ -140,8 +139,7 @@ class ResetOutputs:
             base, _ = compute(torch.zeros_like(gravity))
             unit, _ = compute(torch.ones_like(gravity))
             slopes = [u - b for b, u in zip(base, unit, strict=True)]
-            g = gravity[:, None].to(groups[0].dtype if groups else gravity.dtype)
-            served = (torch.addcmul(b, g, s) for b, s in zip(base, slopes, strict=True))
+            served = _at_gravity(base, slopes, gravity)
             if all(torch.equal(x, y) for x, y in zip(served, groups, strict=True)):
                 self._rows.put(rows, (*base, *slopes, errors))
                 return groups, errors
@@ -154,6 +152,14 @@ class ResetOutputs:
         """Gravity moved: forget outputs kept at the gravity they were computed at (none while affine)."""
         if not self.affine:
             self._rows.clear()
+
+
+def _at_gravity(
+    base: Sequence[torch.Tensor], slopes: Sequence[torch.Tensor], gravity: torch.Tensor
+) -> list[torch.Tensor]:
+    """Each group at gravity ``gravity`` ``(K,)`` (m/s^2): ``base + gravity * slope``, groups ``(K, width)``."""
+    g = gravity[:, None].to(base[0].dtype if base else gravity.dtype)
+    return [torch.addcmul(b, g, s) for b, s in zip(base, slopes, strict=True)]
 
 
 def _width(values: tuple[torch.Tensor, ...]) -> int:
