@@ -1,6 +1,6 @@
 # @package _global_
 # recipe=capture: the departures from the paper that transfer the transfer suite's capture-like clips best
-# (README, "Measured departures" and "Benchmarks"), for the residual stages (stage=transfer or residual):
+# (README, "Measured departures"; benchmarks/RESULTS.md, "Transfer suite"), for the residual stages (stage=transfer or residual):
 #   python -m maniptrans stage=transfer recipe=capture data=tracks ...
 # - stage.base imitator_wrist: the imitators' wrist commands with the retargeted joint targets;
 # - the look-ahead task: each hand's root target, fingertip-object distances and retargeted joints 6 frames
