@@ -53,7 +53,9 @@ def hand_alone(seq: Sequence, side: str) -> Sequence:
 
 def track(emb, seq: Sequence, side: str, policy_of, retargeted) -> dict[str, float]:
     """One deterministic rollout of ``policy_of(env)`` on the hand-alone ``seq``, scored against the retargeting."""
-    env_cfg = evaluation_env_config(OmegaConf.structured(EnvConfig(task="imitator")), 1)
+    # the imitator task with the retargeted action as an extra group: what an imitator trained with
+    # stage.base=retarget reads (the others ignore it)
+    env_cfg = evaluation_env_config(OmegaConf.structured(EnvConfig(task="imitator_retarget")), 1)
     sim = OmegaConf.structured(SimConfig(threads=1))
     env = TrackingEnv(emb, [seq], env_cfg, sim, [side], retargeted_inits(emb, [seq], [side]))
     rollout = record_rollouts(env, policy_of(env), "probe", None, [seq])[0]

@@ -108,7 +108,13 @@ def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     from maniptrans.envs.config import evaluation_env_config
     from maniptrans.envs.reference import retargeted_inits
     from maniptrans.envs.tracking import TrackingEnv
-    from maniptrans.rl.train import TrainingRun, build_imitator_policy, init_actor_from, train
+    from maniptrans.rl.train import (
+        IMITATOR_BASE_OBSERVATIONS,
+        TrainingRun,
+        build_imitator_policy,
+        init_actor_from,
+        train,
+    )
 
     emb = load_embodiment_from_cfg(cfg)
     side = cfg.stage.side
@@ -122,13 +128,21 @@ def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     held_out = seqs[len(seqs) - n_held :] if n_held else seqs
     train_seqs = seqs[: len(seqs) - n_held] if n_held else seqs
     inits = retargeted_inits(emb, train_seqs, [side])
-    env = TrackingEnv(emb, train_seqs, cfg.stage.env, cfg.sim, [side], inits, cfg.objects)
-    policy = build_imitator_policy(env, cfg.algo.network)
+    base = str(cfg.stage.get("base", "none"))
+    env_cfg = cfg.stage.env
+    if base in IMITATOR_BASE_OBSERVATIONS:  # the base reads an observation group (the retargeted action)
+        from maniptrans.envs.config import env_config_with
+        from maniptrans.envs.tasks import with_base_observations
+
+        task = with_base_observations(env_cfg.task, IMITATOR_BASE_OBSERVATIONS[base][0])
+        env_cfg = env_config_with(env_cfg, task=task)
+    env = TrackingEnv(emb, train_seqs, env_cfg, cfg.sim, [side], inits, cfg.objects)
+    policy = build_imitator_policy(env, cfg.algo.network, base)
     init_from = cfg.stage.get("init_from")
     if init_from:
         init_actor_from(policy, init_from, str(side), emb.name, cfg.algo.network)
     # evaluation envs are small and short-lived: not worth compiling their terms
-    eval_cfg = evaluation_env_config(cfg.stage.env, len(held_out))
+    eval_cfg = evaluation_env_config(env_cfg, len(held_out))
 
     def eval_env():
         return TrackingEnv(
@@ -136,6 +150,7 @@ def imitator_stage(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
         )
 
     meta = {"task": "imitator", "embodiment": emb.name, "side": str(side), "sequences": [s.name for s in train_seqs]}
+    meta.update(base=base, env_task=env.task.config)
     if init_from:
         meta["init_from"] = str(init_from)
     resolved = OmegaConf.to_container(cfg, resolve=True, enum_to_str=True)
@@ -245,11 +260,11 @@ def _train_residual(cfg: DictConfig, run_dir: Path, seq=None, emb=None) -> Train
     from maniptrans.envs.tracking import TrackingEnv
     from maniptrans.retarget import kinematic_floor, retarget_sequence
     from maniptrans.rl.train import (
-        BASE_OBSERVATIONS,
         IMITATOR_BASES,
         RESIDUAL_BASES,
         TrainingRun,
         build_residual_policy,
+        residual_task,
         train,
     )
 
@@ -260,15 +275,16 @@ def _train_residual(cfg: DictConfig, run_dir: Path, seq=None, emb=None) -> Train
     floor = kinematic_floor(retargeted)
     base = cfg.stage.base
     env_cfg = cfg.stage.env
-    if base in BASE_OBSERVATIONS:  # the base reads an observation group (the retargeted action, the wrist PD)
-        from maniptrans.envs.config import env_config_with
-        from maniptrans.envs.tasks import with_base_observations
-
-        env_cfg = env_config_with(env_cfg, task=with_base_observations(env_cfg.task, BASE_OBSERVATIONS[base][0]))
-    env = TrackingEnv(emb, [seq], env_cfg, cfg.sim, seq.sides, inits, cfg.objects)
     paths = {"right": cfg.stage.imitator_ckpt.right, "left": cfg.stage.imitator_ckpt.left}
     if base not in IMITATOR_BASES:
         paths = {}
+    # the groups the base reads (the retargeted action, the wrist PD) and those its imitators read
+    task = residual_task(env_cfg.task, base, paths, seq.sides)
+    if task is not env_cfg.task:
+        from maniptrans.envs.config import env_config_with
+
+        env_cfg = env_config_with(env_cfg, task=task)
+    env = TrackingEnv(emb, [seq], env_cfg, cfg.sim, seq.sides, inits, cfg.objects)
     policy = build_residual_policy(env, cfg.algo.network, paths, base=base)
     algo = OmegaConf.merge(cfg.algo, {"warmup_epochs": max(cfg.algo.warmup_epochs, cfg.stage.warmup_epochs)})
 

@@ -78,6 +78,13 @@ class ResidualBase(enum.StrEnum):
     none = "none"
 
 
+class ImitatorBaseAction(enum.StrEnum):
+    """What an imitator's output is added to: nothing (the paper) or the Retarget-Only action (a departure)."""
+
+    none = "none"
+    retarget = "retarget"
+
+
 class KeypointOrder(enum.StrEnum):
     """Orders of 21-keypoint hand tracks: OpenPose (= MediaPipe) or MANO's 16 joints then the 5 tips."""
 
@@ -718,6 +725,11 @@ class ImitatorStageConfig(TrainStageConfig):
     # fine-tune: start from the actor (network, observation normaliser, log-std) of this imitator checkpoint, e.g.
     # the bundled embodiments/<hand>/imitator_<side>.pt; the critic and the optimiser start fresh. None: from scratch
     init_from: str | None = None
+    # what the imitator's output is added to: none (the paper: the imitator's action alone) or retarget (the
+    # Retarget-Only action: the retargeted joint angles and a PD pull of the wrist to the retargeted root, read from
+    # the env's retarget_action observation, which the task imitator_retarget adds; the imitator starts as
+    # Retarget-Only and learns a bounded correction of it, a departure)
+    base: ImitatorBaseAction = ImitatorBaseAction.none
 
 
 @dataclass

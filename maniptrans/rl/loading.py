@@ -28,6 +28,7 @@ ACTOR_BUILDERS: dict[tuple[str, str | None], ActorBuilder] = {}
 #: table name of a checkpoint's method when its meta has no ``method``, by (task, base)
 DEFAULT_METHOD_NAMES: dict[tuple[str, str | None], str] = {
     ("imitator", None): "imitator",
+    ("imitator", "retarget"): "imitator_retarget",
     ("residual", "imitator"): "maniptrans",
     ("residual", "imitator_wrist_pd"): "maniptrans_wrist_pd",
     ("residual", "imitator_wrist"): "maniptrans_retarget_joints",
@@ -49,10 +50,13 @@ def register_actor_builder(task: str, base: str | None = None) -> Callable[[Acto
 
 
 def policy_kind(meta: dict) -> tuple[str, str | None]:
-    """``(task, base)`` of a checkpoint's meta (residual checkpoints without a base correct the imitator)."""
+    """``(task, base)`` of a checkpoint's meta (residual checkpoints without a base correct the imitator; an
+    imitator's base is None when it acts alone, ``"retarget"`` when it corrects the retargeted action)."""
     task = meta.get("task")
-    base = meta.get("base", "imitator") if task == "residual" else meta.get("base")
-    return task, base
+    if task == "residual":
+        return task, meta.get("base", "imitator")
+    base = meta.get("base")
+    return task, None if task == "imitator" and base in (None, "none") else base
 
 
 def method_name(meta: dict) -> str:
@@ -62,6 +66,7 @@ def method_name(meta: dict) -> str:
 
 
 @register_actor_builder("imitator")
+@register_actor_builder("imitator", "retarget")
 def _imitator_actor(env: TrackingEnv, ck: dict, path: Path) -> nn.Module:
     if len(env.sides) != 1 or env.sides[0] != ck["meta"].get("side"):
         raise ValueError(f"{path}: an imitator of the {ck['meta'].get('side')} hand; the env has {env.sides}")

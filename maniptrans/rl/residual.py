@@ -9,28 +9,33 @@ from __future__ import annotations
 import torch
 from torch import nn
 
-from maniptrans.rl.networks import GaussianPolicyNet, NormalizedInput, ObsConcat
+from maniptrans.rl.networks import GaussianPolicyNet, ObsConcat
 
 
 class FrozenImitator(nn.Module):
-    """One hand's imitator (normaliser + policy), frozen, fed with that hand's slice of each imitator group.
+    """One hand's imitator, frozen, fed with that hand's slice of the observation groups it reads.
 
     Args:
-        policy: the trained imitator (``NormalizedInput`` around a :class:`GaussianPolicyNet`).
+        policy: the trained imitator (:func:`~maniptrans.rl.train.load_imitator`: a ``NormalizedInput`` around a
+            :class:`GaussianPolicyNet`, or a :class:`ResidualPolicyNet` for an imitator that corrects the
+            retargeted action).
         hand: index of this hand in the env's sides.
-        num_hands: hands in the env (the imitator groups hold ``num_hands`` equal slices).
+        num_hands: hands in the env (each group the imitator reads holds ``num_hands`` equal slices).
+        group_indices: positions, among the groups the residual policy is called with, of the groups the imitator
+            reads, in its own order.
     """
 
-    def __init__(self, policy: NormalizedInput, hand: int, num_hands: int):
+    def __init__(self, policy: nn.Module, hand: int, num_hands: int, group_indices: list[int]):
         super().__init__()
         self.policy, self.hand, self.num_hands = policy, hand, num_hands
+        self.group_indices = list(group_indices)
         for p in self.policy.parameters():
             p.requires_grad_(False)
         self.policy.concat.norm.frozen = True
 
     def forward(self, *groups: torch.Tensor) -> torch.Tensor:
         """Deterministic action (the imitator's mean) ``(B, 6 + n_joints)``."""
-        parts = [g.reshape(g.shape[0], self.num_hands, -1)[:, self.hand] for g in groups]
+        parts = [groups[i].reshape(groups[i].shape[0], self.num_hands, -1)[:, self.hand] for i in self.group_indices]
         loc, _ = self.policy(*parts)
         return loc
 
@@ -40,14 +45,14 @@ class FrozenImitator(nn.Module):
 
 
 class ImitatorBase(nn.Module):
-    """The frozen imitators' actions ``(B, A)``, hands concatenated; they read the first ``n_groups`` groups."""
+    """The frozen imitators' actions ``(B, A)``, hands concatenated (each reads its own groups)."""
 
-    def __init__(self, imitators: list[FrozenImitator], n_groups: int):
+    def __init__(self, imitators: list[FrozenImitator]):
         super().__init__()
-        self.imitators, self.n_groups = nn.ModuleList(imitators), n_groups
+        self.imitators = nn.ModuleList(imitators)
 
     def forward(self, *groups: torch.Tensor) -> torch.Tensor:
-        return torch.cat([im(*groups[: self.n_groups]) for im in self.imitators], -1)
+        return torch.cat([im(*groups) for im in self.imitators], -1)
 
 
 class ImitatorsWithGroup(nn.Module):

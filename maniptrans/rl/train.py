@@ -105,25 +105,56 @@ def _with_critic(env: TrackingEnv, net_cfg, actor_net: nn.Module, obs_norm: Runn
     )
 
 
-def build_imitator_policy(env: TrackingEnv, net_cfg) -> Policy:
-    """Gaussian actor and critic over the imitator's observation groups."""
+#: imitator base -> (the task file whose observation groups the base reads, the group); ``none`` reads nothing
+IMITATOR_BASE_OBSERVATIONS = {"retarget": ("imitator_retarget", "retarget_action")}
+
+
+def build_imitator_policy(env: TrackingEnv, net_cfg, base: str = "none") -> Policy:
+    """Gaussian actor and critic over the imitator's observation groups.
+
+    Args:
+        env: the imitator-task env (with ``retarget_action`` for ``base="retarget"``: task ``imitator_retarget``).
+        net_cfg: network sizes and the initial log-std.
+        base: ``"none"`` (the paper: the actor's mean is the action) or ``"retarget"`` (the actor's mean is
+            ``retarget_action + 2 tanh(net / 2)``: the imitator starts as Retarget-Only, :class:`ResidualPolicyNet`
+            on a :class:`GroupBase`; its critic and normaliser also see the retargeted action).
+    """
     dims = group_dims(env)
     groups = [g for g in IMITATOR_GROUPS if g in dims]
+    if base == "retarget":
+        task, group = IMITATOR_BASE_OBSERVATIONS[base]
+        if group not in dims:
+            raise ValueError(
+                f"imitator base 'retarget' needs the env's '{group}' observation (env.task={task}); "
+                f"task '{env.task.name}' has {sorted(dims)}"
+            )
+        groups.append(group)
+    elif base != "none":
+        raise ValueError(f"imitator base '{base}': expected one of ['none', 'retarget']")
     width = sum(dims[g] for g in groups)
     obs_norm = RunningNorm(width)
-    actor_net = NormalizedInput(
-        ObsConcat(obs_norm),
-        # a small head: the first actions are near zero (no wrist force, mid-range joint targets)
-        GaussianPolicyNet(
-            width,
-            env.action_dim,
-            net_cfg.encoder,
-            net_cfg.trunk,
-            initial_log_std(env, net_cfg, net_cfg.log_std_init),
-            head_gain=0.01,
-        ),
+    log_std = initial_log_std(env, net_cfg, net_cfg.log_std_init)
+    if base == "none":
+        actor_net = NormalizedInput(
+            ObsConcat(obs_norm),
+            # a small head: the first actions are near zero (no wrist force, mid-range joint targets)
+            GaussianPolicyNet(width, env.action_dim, net_cfg.encoder, net_cfg.trunk, log_std, head_gain=0.01),
+        )
+        return _with_critic(env, net_cfg, actor_net, obs_norm, width, groups, dims)
+    correction = GaussianPolicyNet(
+        width + env.action_dim, env.action_dim, net_cfg.encoder, net_cfg.trunk, log_std, head_gain=0.01
     )
-    return _with_critic(env, net_cfg, actor_net, obs_norm, width, groups, dims)
+    actor_net = ResidualPolicyNet(GroupBase(groups.index("retarget_action")), ObsConcat(obs_norm), correction)
+    policy = _with_critic(env, net_cfg, actor_net, obs_norm, width, groups, dims)
+    policy.actor, policy.loss_actor = build_residual_actors(
+        BaseActionNet(actor_net), CorrectionNet(actor_net), groups, env.action_spec
+    )
+    return policy
+
+
+def _actor_head(actor_net: nn.Module) -> nn.Linear:
+    """The output layer of an imitator's actor network (either kind of :func:`build_imitator_policy`)."""
+    return (actor_net.residual if isinstance(actor_net, ResidualPolicyNet) else actor_net.net).head
 
 
 def init_actor_from(policy: Policy, path: str | Path, side: str, embodiment: str, net_cfg) -> dict:
@@ -136,11 +167,14 @@ def init_actor_from(policy: Policy, path: str | Path, side: str, embodiment: str
     """
     ck = load_checkpoint(path)
     meta = ck["meta"]
-    expected = {"task": "imitator", "embodiment": embodiment, "side": side, "groups": policy.groups}
-    expected.update(dims={g: policy.dims[g] for g in policy.groups}, action_dim=policy.actor_net.net.head.out_features)
+    base = "retarget" if isinstance(policy.actor_net, ResidualPolicyNet) else "none"
+    expected = {"task": "imitator", "embodiment": embodiment, "side": side, "base": base, "groups": policy.groups}
+    expected.update(dims={g: policy.dims[g] for g in policy.groups})
+    expected["action_dim"] = _actor_head(policy.actor_net).out_features
     for key, want in expected.items():
-        if meta.get(key) != want:
-            raise ValueError(f"{path}: meta['{key}'] is {meta.get(key)!r}; stage.init_from needs {want!r} here")
+        have = meta.get(key, "none") if key == "base" else meta.get(key)
+        if have != want:
+            raise ValueError(f"{path}: meta['{key}'] is {have!r}; stage.init_from needs {want!r} here")
     for key in ("encoder", "trunk"):
         have, want = list(meta["network"].get(key) or []), list(net_cfg.get(key) or [])
         if have != want:
@@ -149,19 +183,40 @@ def init_actor_from(policy: Policy, path: str | Path, side: str, embodiment: str
     return meta
 
 
-def load_imitator(path: str | Path) -> tuple[NormalizedInput, dict]:
-    """Rebuild a trained imitator policy network from its checkpoint."""
+def load_imitator(path: str | Path) -> tuple[nn.Module, dict]:
+    """Rebuild a trained imitator policy network from its checkpoint: ``(groups...) -> (loc, scale)`` over
+    ``meta["groups"]`` (a ``NormalizedInput``, or a :class:`ResidualPolicyNet` on the retargeted action for an
+    imitator trained with ``stage.base=retarget``, ``meta["base"]``)."""
     ck = load_checkpoint(path)
     meta = ck["meta"]
     if meta.get("task") != "imitator":
         raise ValueError(f"{path}: holds a '{meta.get('task')}' policy, expected an imitator")
     net = meta["network"]
     width = sum(meta["dims"][g] for g in meta["groups"])
-    policy = NormalizedInput(
-        ObsConcat(RunningNorm(width)), GaussianPolicyNet(width, meta["action_dim"], net["encoder"], net["trunk"])
-    )
+    A = meta["action_dim"]
+    base = meta.get("base", "none")
+    if base == "none":
+        policy = NormalizedInput(
+            ObsConcat(RunningNorm(width)), GaussianPolicyNet(width, A, net["encoder"], net["trunk"])
+        )
+    elif base == "retarget":
+        group = IMITATOR_BASE_OBSERVATIONS[base][1]
+        if group not in meta["groups"]:
+            raise ValueError(f"{path}: meta['base'] is 'retarget' but meta['groups'] {meta['groups']} lacks '{group}'")
+        policy = ResidualPolicyNet(
+            GroupBase(meta["groups"].index(group)),
+            ObsConcat(RunningNorm(width)),
+            GaussianPolicyNet(width + A, A, net["encoder"], net["trunk"]),
+        )
+    else:
+        raise ValueError(f"{path}: meta['base'] is {base!r}; expected 'none' or 'retarget'")
     policy.load_state_dict(ck["actor_net"])
     return policy, meta
+
+
+def imitator_groups(path: str | Path) -> list[str]:
+    """The observation groups the imitator checkpoint ``path`` reads (``meta["groups"]``), without building it."""
+    return list(load_checkpoint(path)["meta"]["groups"])
 
 
 #: base -> method name
@@ -183,8 +238,28 @@ BASE_OBSERVATIONS = {
 }
 
 
-def _frozen_imitators(env: TrackingEnv, imitator_paths: dict[str, str], dims: dict[str, int]) -> list[FrozenImitator]:
-    """One frozen imitator per env side, checked against the env (embodiment, observation widths)."""
+def residual_task(task, base: str, imitator_paths: dict[str, str | None], sides: list[str]):
+    """The residual stage's env task: ``task`` with the observation groups its base reads
+    (:data:`BASE_OBSERVATIONS`) and those its imitators read beyond the imitator task's (an imitator trained with
+    ``stage.base=retarget`` reads ``retarget_action``); ``task`` itself where none is missing."""
+    from maniptrans.envs.tasks import with_base_observations
+
+    needed = [BASE_OBSERVATIONS[base][0]] if base in BASE_OBSERVATIONS else []
+    if base in IMITATOR_BASES:
+        for side in sides:
+            path = imitator_paths.get(side)
+            if path and Path(path).exists() and IMITATOR_BASE_OBSERVATIONS["retarget"][1] in imitator_groups(path):
+                needed.append("residual_retarget")  # the residual task with the retargeted action
+    for extra in dict.fromkeys(needed):
+        task = with_base_observations(task, extra)
+    return task
+
+
+def _frozen_imitators(
+    env: TrackingEnv, imitator_paths: dict[str, str], dims: dict[str, int], groups: list[str]
+) -> list[FrozenImitator]:
+    """One frozen imitator per env side, checked against the env (embodiment, observation groups and widths);
+    ``groups`` is the order of the groups the residual policy is called with."""
     H = len(env.sides)
     imitators = []
     for h, side in enumerate(env.sides):
@@ -197,13 +272,19 @@ def _frozen_imitators(env: TrackingEnv, imitator_paths: dict[str, str], dims: di
             raise ValueError(
                 f"{imitator_paths[side]}: imitator of '{meta['embodiment']}', env is '{env.embodiment.name}'"
             )
-        for g in IMITATOR_GROUPS:
+        for g in meta["groups"]:
+            if g not in dims:
+                raise ValueError(
+                    f"{imitator_paths[side]}: the imitator reads observation group '{g}', which task "
+                    f"'{env.task.name}' lacks (it has {sorted(dims)}); an imitator with meta['base'] 'retarget' needs "
+                    "the retarget_action group (the residual stage adds it when it loads such imitators)"
+                )
             if meta["dims"][g] * H != dims[g]:
                 raise ValueError(
                     f"{imitator_paths[side]}: observation group '{g}' has width {meta['dims'][g]}, "
                     f"the env's is {dims[g] // H} per hand"
                 )
-        imitators.append(FrozenImitator(policy, h, H))
+        imitators.append(FrozenImitator(policy, h, H, [groups.index(g) for g in meta["groups"]]))
     return imitators
 
 
@@ -233,7 +314,7 @@ def build_residual_policy(
             f"task '{env.task.name}' has {sorted(dims)}"
         )
     if base in IMITATOR_BASES:
-        base_net = ImitatorBase(_frozen_imitators(env, imitator_paths or {}, dims), len(IMITATOR_GROUPS))
+        base_net = ImitatorBase(_frozen_imitators(env, imitator_paths or {}, dims, groups))
         if base == "imitator_wrist_pd":
             cols = wrist_columns(env.action_dim, len(env.sides))
             base_net = WristFeedbackBase(base_net, groups.index("wrist_feedback"), cols)

@@ -103,8 +103,8 @@ def test_a_missing_parameter_is_named():
 
 
 def test_an_unknown_task_name_lists_the_known_ones():
-    known = r"\['imitator', 'residual', 'residual_articulated', 'residual_assist', 'residual_lookahead', " + (
-        r"'residual_release', 'residual_retarget'"
+    known = r"\['imitator', 'imitator_retarget', 'residual', 'residual_articulated', 'residual_assist', " + (
+        r"'residual_lookahead', 'residual_release', 'residual_retarget'"
     )
     with pytest.raises(FileNotFoundError, match=rf"known tasks: {known}"):
         task_config("residul")
